@@ -1,0 +1,16 @@
+"""Solid walls by the normal-flux boundary integral (seed eqs. 4-10; METHOD.md section 2)."""
+
+from shipsph.boundaries.clamp import clamp_to_walls, count_inside_walls
+from shipsph.boundaries.normal_flux import WallOptions, add_wall_terms, flat_wall_gamma, gamma_at
+from shipsph.boundaries.walls import WallElements, walls_from_mesh
+
+__all__ = [
+    "WallElements",
+    "walls_from_mesh",
+    "WallOptions",
+    "add_wall_terms",
+    "gamma_at",
+    "flat_wall_gamma",
+    "clamp_to_walls",
+    "count_inside_walls",
+]

@@ -1,0 +1,88 @@
+"""Normal-only wall clamp (METHOD.md 2.4 R2) and the penetration count.
+
+After each full step, for every particle with wall elements in its support, the signed
+distance to each element plane d = (r_k - r_i).n_k is checked on elements whose
+tangential offset is below their size (the element "under" the particle). If
+d < d_min the particle is moved along -n_k to d_min and an approaching normal velocity
+component (relative to the wall) is removed. Tangential velocity is untouched: free slip
+is preserved. Elements are visited in their sorted order, so the result is deterministic.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from shipsph.backend import parallel, prange
+
+
+@parallel
+def _clamp(n, data, cell, shape, wpos, wn, wvel, area, wstart, dim, r2max, d_min, d_back, events):
+    nx, ny, nz = shape[0], shape[1], shape[2]
+    for i in prange(n):
+        c = cell[i]
+        ix = c % nx
+        t = c // nx
+        iy = t % ny
+        iz = t // ny
+        x0 = max(ix - 1, 0)
+        x1 = min(ix + 1, nx - 1)
+        hit = 0
+        for jz in range(max(iz - 1, 0), min(iz + 2, nz)):
+            for jy in range(max(iy - 1, 0), min(iy + 2, ny)):
+                row = nx * (jy + ny * jz)
+                for k in range(wstart[row + x0], wstart[row + x1 + 1]):
+                    rx = wpos[0, k] - data[0, i]
+                    ry = wpos[1, k] - data[1, i]
+                    rz = wpos[2, k] - data[2, i]
+                    r2 = rx * rx + ry * ry + rz * rz
+                    if r2 >= r2max:
+                        continue
+                    nkx, nky, nkz = wn[0, k], wn[1, k], wn[2, k]
+                    d = rx * nkx + ry * nky + rz * nkz
+                    if d >= d_min or d < -d_back:
+                        continue
+                    tx, ty, tz = rx - d * nkx, ry - d * nky, rz - d * nkz
+                    reach = area[k] if dim == 2 else math.sqrt(area[k])
+                    if tx * tx + ty * ty + tz * tz >= reach * reach:
+                        continue
+                    shift = d_min - d
+                    data[0, i] -= shift * nkx
+                    data[1, i] -= shift * nky
+                    data[2, i] -= shift * nkz
+                    un = (data[3, i] - wvel[0, k]) * nkx + (data[4, i] - wvel[1, k]) * nky + (data[5, i] - wvel[2, k]) * nkz
+                    if un > 0.0:
+                        data[3, i] -= un * nkx
+                        data[4, i] -= un * nky
+                        data[5, i] -= un * nkz
+                    hit = 1
+        events[i] = hit
+
+
+def clamp_to_walls(data, cell, grid, walls, d_min: float, d_back: float, n=None) -> int:
+    """Apply the clamp in place to the first n particles; returns the number of particles moved.
+
+    cell: cell ids of the current positions on ``grid`` (the grid ``walls`` is sorted on).
+    d_back: elements further than this behind the particle are ignored (thin-body side).
+    """
+    n = data.shape[1] if n is None else n
+    if walls.n == 0 or n == 0:
+        return 0
+    events = np.zeros(n, dtype=np.int8)
+    r = grid.cell  # search radius: one cell (>= R)
+    _clamp(n, data, cell, grid.shape_array, walls.pos, walls.normal, walls.vel, walls.area,
+           walls.cells.start, walls.dim, r * r, d_min, d_back, events)
+    return int(events.sum())
+
+
+def count_inside_walls(data, cell, grid, walls, d_back: float, n=None) -> int:
+    """Particles behind a wall element plane (d < 0) under an element: penetrations."""
+    n = data.shape[1] if n is None else n
+    if walls.n == 0 or n == 0:
+        return 0
+    probe = np.array(data[:, :n], copy=True)
+    events = np.zeros(n, dtype=np.int8)
+    _clamp(n, probe, cell, grid.shape_array, walls.pos, walls.normal, walls.vel, walls.area,
+           walls.cells.start, walls.dim, grid.cell**2, 0.0, d_back, events)
+    return int(events.sum())

@@ -1,0 +1,213 @@
+"""Boundary-integral (normal-flux) wall terms and the geometric gamma (METHOD.md 2.1-2.4).
+
+For particle i and wall elements k within the support:
+
+    div part     sum_k (u_k - u_i).n_k W_ik S_k                 (seed eq. 4)
+    grad p part  sum_k (p_k + p_i) n_k W_ik S_k                 (seed eq. 4)
+    wall p       p_k = p_i + rho_i c0 (u_i - u_k).n_k + rho_i g.(r_k - r_i)   (seed eq. 10)
+    gamma_i      1 + sum_k [(r_k - r_i).n_k] G(|r_k - r_i|) S_k,
+                 G(s) = (M(s) - 1) / (Omega_d s^d), M(s) the kernel mass within s (R1)
+
+The gamma quadrature is singular like the solid angle (G ~ -1/(Omega_d s^d)), so
+elements closer than two element sizes are sub-sampled uniformly (4^L sub-triangles,
+2^L sub-segments) until the sub-element size is below half the distance to the wall.
+gamma divides the pressure gradient only, never the divergence (METHOD.md 2.4 R1).
+
+Visibility (R3): element k is ignored by particle i when (r_k - r_i).n_k < -vis,
+i.e. when i lies behind the element's plane (thin hull parts).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from shipsph.backend import device, parallel, prange, serial
+from shipsph.kernels import Kernel, kernel_wf
+from shipsph.physics.params import C0, DIM, GX, GY, GZ, INV_H2, KC, KID, R2
+
+MAX_SUBDIVISION_LEVEL = 5
+
+
+@dataclass(frozen=True)
+class WallOptions:
+    """gamma: divide grad p by the geometric gamma (R1; False = the seed as written).
+    visibility: R3 distance [m] (None disables the test). gamma_min: lower clip."""
+
+    gamma: bool = True
+    visibility: float | None = None
+    gamma_min: float = 0.05
+
+
+class GammaTable:
+    """Kernel mass M(s) tabulated on [0, R] for G(s)."""
+
+    def __init__(self, kernel: Kernel, n: int = 4097):
+        s, m = kernel.mass_within_table(n)
+        self.mass = np.ascontiguousarray(m)
+        self.inv_ds = 1.0 / (s[1] - s[0])
+        self.omega = 2.0 * math.pi if kernel.dim == 2 else 4.0 * math.pi
+
+
+@device
+def _g_of_s(s, mass, inv_ds, omega, dim):
+    x = s * inv_ds
+    k = int(x)
+    if k >= mass.size - 1:
+        return 0.0
+    fr = x - k
+    m = mass[k] * (1.0 - fr) + mass[k + 1] * fr
+    sd = s * s if dim == 2 else s * s * s
+    return (m - 1.0) / (omega * max(sd, 1e-300))
+
+
+@device
+def _gamma_element(dim, xi, yi, zi, k, wpos, wn, area, corners, size, dn, s, mass, inv_ds, omega):
+    """Contribution of element k to gamma_i - 1, sub-sampled when i is close to it."""
+    if s > 2.0 * size[k]:
+        return dn * _g_of_s(s, mass, inv_ds, omega, dim) * area[k]
+    d = max(abs(dn), 0.02 * size[k])
+    lev = int(math.ceil(math.log2(max(2.0 * size[k] / d, 1.0))))
+    lev = min(max(lev, 1), MAX_SUBDIVISION_LEVEL)
+    m = 1 << lev
+    ax, ay, az = corners[0, k], corners[1, k], corners[2, k]
+    e1x, e1y, e1z = corners[3, k] - ax, corners[4, k] - ay, corners[5, k] - az
+    acc = 0.0
+    if dim == 2:
+        for a in range(m):
+            t = (a + 0.5) / m
+            cx, cy, cz = ax + t * e1x - xi, ay + t * e1y - yi, az + t * e1z - zi
+            sc = math.sqrt(cx * cx + cy * cy + cz * cz)
+            acc += _g_of_s(sc, mass, inv_ds, omega, dim)
+        return dn * acc * area[k] / m
+    e2x, e2y, e2z = corners[6, k] - ax, corners[7, k] - ay, corners[8, k] - az
+    for a in range(m):
+        for b in range(m - a):
+            for up in range(2):
+                if up == 1 and a + b > m - 2:
+                    continue
+                o = (1.0 + up) / 3.0
+                ta = (a + o) / m
+                tb = (b + o) / m
+                cx = ax + ta * e1x + tb * e2x - xi
+                cy = ay + ta * e1y + tb * e2y - yi
+                cz = az + ta * e1z + tb * e2z - zi
+                sc = math.sqrt(cx * cx + cy * cy + cz * cz)
+                acc += _g_of_s(sc, mass, inv_ds, omega, dim)
+    return dn * acc * area[k] / (m * m)
+
+
+@parallel
+def _wall_terms(
+    n, data, p, cell, shape, prm, wpos, wn, wvel, area, corners, size, wstart,
+    mass, inv_ds, omega, use_gamma, vis, gamma_min, drho, gradp, gamma,
+):
+    kid = int(prm[KID])
+    inv_h2, kc, r2max, c0 = prm[INV_H2], prm[KC], prm[R2], prm[C0]
+    dim = int(prm[DIM])
+    gxx, gyy, gzz = prm[GX], prm[GY], prm[GZ]
+    nx, ny, nz = shape[0], shape[1], shape[2]
+    for i in prange(n):
+        xi, yi, zi = data[0, i], data[1, i], data[2, i]
+        ui, vi, wi, rhoi = data[3, i], data[4, i], data[5, i], data[6, i]
+        pi_ = p[i]
+        c = cell[i]
+        ix = c % nx
+        t = c // nx
+        iy = t % ny
+        iz = t // ny
+        x0 = max(ix - 1, 0)
+        x1 = min(ix + 1, nx - 1)
+        divw = 0.0
+        px = py = pz = 0.0
+        gam = 0.0
+        for jz in range(max(iz - 1, 0), min(iz + 2, nz)):
+            for jy in range(max(iy - 1, 0), min(iy + 2, ny)):
+                row = nx * (jy + ny * jz)
+                for k in range(wstart[row + x0], wstart[row + x1 + 1]):
+                    rx = wpos[0, k] - xi
+                    ry = wpos[1, k] - yi
+                    rz = wpos[2, k] - zi
+                    r2 = rx * rx + ry * ry + rz * rz
+                    nkx, nky, nkz = wn[0, k], wn[1, k], wn[2, k]
+                    dn = rx * nkx + ry * nky + rz * nkz
+                    if r2 >= r2max or dn < -vis:
+                        continue
+                    w, f = kernel_wf(kid, r2, inv_h2, kc)
+                    un = (ui - wvel[0, k]) * nkx + (vi - wvel[1, k]) * nky + (wi - wvel[2, k]) * nkz
+                    pk = pi_ + rhoi * c0 * un + rhoi * (gxx * rx + gyy * ry + gzz * rz)
+                    sw = w * area[k]
+                    divw -= un * sw
+                    ps = (pk + pi_) * sw
+                    px += ps * nkx
+                    py += ps * nky
+                    pz += ps * nkz
+                    if use_gamma:
+                        gam += _gamma_element(
+                            dim, xi, yi, zi, k, wpos, wn, area, corners, size, dn,
+                            math.sqrt(r2), mass, inv_ds, omega,
+                        )
+        drho[i] -= rhoi * divw
+        gradp[0, i] += px
+        gradp[1, i] += py
+        gradp[2, i] += pz
+        gamma[i] = min(1.0, max(gamma_min, 1.0 + gam)) if use_gamma else 1.0
+
+
+def add_wall_terms(data, p, cells, prm, walls, table: GammaTable, opts: WallOptions, drho, gradp, gamma, n=None):
+    """Add the wall parts of continuity and grad p; write gamma (ones when R1 is off)."""
+    n = data.shape[1] if n is None else n
+    if walls.n == 0:
+        gamma[:n] = 1.0
+        return
+    vis = np.inf if opts.visibility is None else float(opts.visibility)
+    _wall_terms(
+        n, data, p, cells.cell, cells.grid.shape_array, prm, walls.pos, walls.normal, walls.vel,
+        walls.area, walls.corners, walls.size, walls.cells.start, table.mass, table.inv_ds,
+        table.omega, bool(opts.gamma), vis, float(opts.gamma_min), drho, gradp, gamma,
+    )
+
+
+@serial
+def _gamma_points(pts, wpos, wn, area, corners, size, dim, r2max, mass, inv_ds, omega, out):
+    for i in range(pts.shape[1]):
+        xi, yi, zi = pts[0, i], pts[1, i], pts[2, i]
+        g = 0.0
+        for k in range(area.size):
+            rx, ry, rz = wpos[0, k] - xi, wpos[1, k] - yi, wpos[2, k] - zi
+            r2 = rx * rx + ry * ry + rz * rz
+            if r2 >= r2max:
+                continue
+            dn = rx * wn[0, k] + ry * wn[1, k] + rz * wn[2, k]
+            g += _gamma_element(dim, xi, yi, zi, k, wpos, wn, area, corners, size, dn,
+                                math.sqrt(r2), mass, inv_ds, omega)
+        out[i] = 1.0 + g
+
+
+def gamma_at(points: np.ndarray, walls, kernel: Kernel) -> np.ndarray:
+    """Geometric gamma at arbitrary points (3, n) by brute force over all elements
+    (no clipping): for tests, diagnostics and the free-surface colour function."""
+    table = GammaTable(kernel)
+    out = np.empty(points.shape[1])
+    _gamma_points(
+        np.ascontiguousarray(points, dtype=float), walls.pos, walls.normal, walls.area, walls.corners,
+        walls.size, kernel.dim, kernel.radius**2, table.mass, table.inv_ds, table.omega, out,
+    )
+    return out
+
+
+def flat_wall_gamma(d, kernel: Kernel) -> np.ndarray:
+    """Kernel mass on the fluid side of an infinite flat wall at distance d (METHOD.md 2.4):
+    3D: 1 - 2 pi int_d^R W(s) s (s - d) ds;  2D: 1 - int_d^R W(s) 2 s arccos(d/s) ds."""
+    d = np.atleast_1d(np.asarray(d, dtype=float))
+    out = np.empty_like(d)
+    for i, di in enumerate(d):
+        s = np.linspace(max(di, 0.0), kernel.radius, 20001)
+        if kernel.dim == 3:
+            f = 2.0 * math.pi * kernel.w(s) * s * (s - di)
+        else:
+            f = kernel.w(s) * 2.0 * s * np.arccos(np.clip(di / np.maximum(s, 1e-300), -1, 1))
+        out[i] = 1.0 - np.trapezoid(f, s)
+    return out

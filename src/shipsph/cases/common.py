@@ -1,0 +1,63 @@
+"""Shared assembly of a Model from a configuration (kernel, c0, grid, walls, particles)."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from shipsph.backend import set_threads
+from shipsph.boundaries import WallOptions, walls_from_mesh
+from shipsph.config import Config
+from shipsph.kernels import make_kernel
+from shipsph.model import Model, ModelOptions
+from shipsph.neighbours import CellGrid
+from shipsph.particles import ParticleStore
+from shipsph.physics import SchemeParams, hydrostatic_density
+
+G = 9.81
+RHO0 = 1000.0
+
+
+@dataclass(frozen=True)
+class Fluid:
+    """Initial fluid: positions (n, 3), velocities (n, 3) or None, still level z_fs [m]."""
+
+    positions: np.ndarray
+    z_fs: float
+    velocities: np.ndarray | None = None
+
+
+def build_model(cfg: Config, *, dim: int, dx: float, fluid: Fluid, tank_mesh, domain_lo, domain_hi,
+                u_ref: float) -> Model:
+    """Assemble the model. u_ref [m/s]: reference velocity, c0 = numerics.c0_factor * u_ref."""
+    nc = cfg.numerics
+    set_threads(nc.threads or None)
+    kernel = make_kernel(nc.kernel, nc.h_over_dx * dx, dim)
+    c0 = nc.c0_factor * u_ref
+    scheme = SchemeParams(kernel, RHO0, c0, delta=nc.delta, alpha=nc.alpha, gravity=(0.0, 0.0, -G))
+    pos = fluid.positions
+    rho = hydrostatic_density(pos[:, 2], fluid.z_fs, G, c0, RHO0)
+    store = ParticleStore(len(pos))
+    vel = 0.0 if fluid.velocities is None else fluid.velocities
+    store.add(pos, vel, rho, rho * dx**dim)
+    walls = walls_from_mesh(tank_mesh, 0.5 * dx, fluid_inside=True) if tank_mesh is not None else None
+    grid = CellGrid.covering(domain_lo, domain_hi, kernel.radius * (1.0 + nc.skin), dim)
+    su = cfg.startup
+    options = ModelOptions(dx=dx, cfl=nc.cfl, skin=nc.skin, clamp=nc.clamp, clamp_distance=nc.clamp_distance,
+                           ramp_time=su.ramp_time, damping_time=su.damping_time, damping_rate=su.damping_rate)
+    return Model(store, scheme, walls, WallOptions(gamma=nc.gamma), grid, options)
+
+
+def hydrostatic_error(model, z_fs: float, depth: float) -> tuple[float, float]:
+    """RMS and max of (p - rho0 g (z_fs - z)) / (rho0 g depth) over the fluid."""
+    sp = model.scheme
+    st = model.store
+    p = sp.c0**2 * (st["rho"] - sp.rho0)
+    err = (p - sp.rho0 * G * (z_fs - st["z"])) / (sp.rho0 * G * depth)
+    return float(np.sqrt(np.mean(err**2))), float(np.abs(err).max())
+
+
+def time_unit(length: float) -> float:
+    return math.sqrt(length / G)

@@ -1,0 +1,208 @@
+"""Case configuration: frozen dataclasses <- TOML (tomllib) + dotted overrides.
+
+A configuration has four sections: ``geometry`` (the case's own physical parameters,
+a dataclass per case), ``numerics``, ``startup`` and ``run``. Every field documents its
+meaning, unit and admissible range through ``spec(...)`` metadata; the loader rejects
+unknown keys (with a close-match suggestion), wrong types and out-of-range values with a
+``ConfigError`` naming the file, key, value and what was expected.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import difflib
+import hashlib
+import json
+import math
+import tomllib
+from dataclasses import dataclass, field, fields, is_dataclass, replace
+from pathlib import Path
+from typing import Any
+
+
+class ConfigError(ValueError):
+    """A user mistake in a case file or override: the message says what to change."""
+
+
+def spec(default, doc: str, unit: str = "-", *, gt=None, ge=None, le=None, lt=None, choices=None):
+    """A dataclass field with documentation and a range."""
+    return field(default=default, metadata=dict(doc=doc, unit=unit, gt=gt, ge=ge, le=le, lt=lt, choices=choices))
+
+
+@dataclass(frozen=True)
+class NumericsConfig:
+    kernel: str = spec("gaussian", "smoothing kernel", choices=("gaussian", "wendland"))
+    h_over_dx: float = spec(1.33, "smoothing length over particle spacing (1.33: 266 neighbours in 3D with the Gaussian; use 2.0 for Wendland)", gt=0.5, le=4.0)
+    cfl: float = spec(1.5, "acoustic Courant number, dt = cfl h/c0 with the Gaussian-equivalent h = R/3", gt=0.0)
+    delta: float = spec(0.1, "delta-SPH density-diffusion coefficient", ge=0.0, le=1.0)
+    alpha: float = spec(0.02, "artificial-viscosity coefficient (nu = alpha h c0 / (2(d+2)))", ge=0.0, le=1.0)
+    c0_factor: float = spec(10.0, "speed of sound over the case's reference velocity (sqrt(g H) or the flow speed)", gt=1.0)
+    gamma: bool = spec(True, "divide grad p by the geometric wall gamma (METHOD 2.4 R1); false = the seed as written")
+    clamp: bool = spec(True, "normal-only wall clamp after each step (METHOD 2.4 R2)")
+    clamp_distance: float = spec(0.25, "clamp distance from the wall", "dx", gt=0.0, lt=1.0)
+    skin: float = spec(0.2, "neighbour-list skin as a fraction of the support radius", gt=0.0, le=1.0)
+    threads: int = spec(0, "compute threads (0: all cores)", ge=0)
+
+
+@dataclass(frozen=True)
+class StartupConfig:
+    ramp_time: float = spec(0.0, "gravity ramp g(t) = g (1 - cos(pi t/t_r))/2 over this time (0: off)", "s", ge=0.0)
+    damping_time: float = spec(0.0, "apply velocity damping u <- u (1 - zeta dt) until this time (0: off)", "s", ge=0.0)
+    damping_rate: float = spec(0.0, "damping rate zeta", "1/s", ge=0.0)
+
+
+@dataclass(frozen=True)
+class RunConfig:
+    t_end: float = spec(1.0, "simulated end time", "s", gt=0.0)
+    output_interval: float = spec(0.1, "interval between diagnostics rows and snapshots", "s", gt=0.0)
+    snapshot_every: int = spec(1, "write a particle snapshot every this many outputs (0: first and last only)", ge=0)
+    max_steps: int = spec(0, "stop after this many steps (0: no limit)", ge=0)
+    progress: bool = spec(True, "progress bar on a terminal")
+
+
+@dataclass(frozen=True)
+class Config:
+    case: str
+    geometry: Any
+    numerics: NumericsConfig = NumericsConfig()
+    startup: StartupConfig = StartupConfig()
+    run: RunConfig = RunConfig()
+
+    def to_dict(self) -> dict:
+        return dataclasses.asdict(self)
+
+    def digest(self) -> str:
+        return hashlib.sha256(json.dumps(self.to_dict(), sort_keys=True).encode()).hexdigest()[:16]
+
+    def to_toml(self) -> str:
+        lines = [f'case = "{self.case}"', ""]
+        for sec in ("geometry", "numerics", "startup", "run"):
+            lines.append(f"[{sec}]")
+            for f in fields(getattr(self, sec)):
+                lines.append(f"{f.name} = {_toml_value(getattr(getattr(self, sec), f.name))}")
+            lines.append("")
+        return "\n".join(lines)
+
+
+SECTIONS = ("geometry", "numerics", "startup", "run")
+
+
+def _toml_value(v) -> str:
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, str):
+        return json.dumps(v)
+    if isinstance(v, float):
+        return repr(v)
+    return str(v)
+
+
+def _suggest(name: str, options) -> str:
+    close = difflib.get_close_matches(name, list(options), n=1)
+    return f" Did you mean '{close[0]}'?" if close else f" Valid keys: {', '.join(sorted(options))}."
+
+
+def _coerce(where: str, f: dataclasses.Field, value):
+    """Check type and range of one value for field f."""
+    t = f.type if isinstance(f.type, type) else {"float": float, "int": int, "bool": bool, "str": str}.get(str(f.type))
+    if t is float:
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise ConfigError(f"{where} = {value!r}: expected a number.")
+        value = float(value)
+        if not math.isfinite(value):
+            raise ConfigError(f"{where} = {value!r}: expected a finite number.")
+    elif t is int:
+        if isinstance(value, bool) or not isinstance(value, int):
+            if isinstance(value, float) and value.is_integer():
+                value = int(value)
+            else:
+                raise ConfigError(f"{where} = {value!r}: expected an integer.")
+    elif t is bool:
+        if not isinstance(value, bool):
+            raise ConfigError(f"{where} = {value!r}: expected true or false.")
+    elif t is str:
+        if not isinstance(value, str):
+            raise ConfigError(f"{where} = {value!r}: expected a string.")
+    m = f.metadata
+    unit = f" {m['unit']}" if m.get("unit", "-") != "-" else ""
+    if m.get("choices") and value not in m["choices"]:
+        raise ConfigError(f"{where} = {value!r}: expected one of {', '.join(map(repr, m['choices']))}.")
+    for key, ok, word in (("gt", lambda a, b: a > b, ">"), ("ge", lambda a, b: a >= b, ">="),
+                          ("lt", lambda a, b: a < b, "<"), ("le", lambda a, b: a <= b, "<=")):
+        bound = m.get(key)
+        if bound is not None and not ok(value, bound):
+            raise ConfigError(f"{where} = {value!r}: expected a value {word} {bound}{unit}.")
+    return value
+
+
+def _apply(where: str, obj, values: dict):
+    if not isinstance(values, dict):
+        raise ConfigError(f"{where}: expected a table of keys, got {values!r}.")
+    known = {f.name: f for f in fields(obj)}
+    changes = {}
+    for key, value in values.items():
+        if key not in known:
+            raise ConfigError(f"{where}.{key}: unknown key.{_suggest(key, known)}")
+        changes[key] = _coerce(f"{where}.{key}", known[key], value)
+    return replace(obj, **changes)
+
+
+def apply_mapping(cfg: Config, data: dict, source: str) -> Config:
+    """Apply a parsed TOML mapping (sections) to ``cfg``."""
+    for key, value in data.items():
+        if key == "case":
+            if value != cfg.case:
+                raise ConfigError(f"{source}: case = {value!r} does not match the case being built ({cfg.case!r}).")
+            continue
+        if key not in SECTIONS:
+            raise ConfigError(f"{source}: unknown section [{key}].{_suggest(key, SECTIONS + ('case',))}")
+        cfg = replace(cfg, **{key: _apply(f"{source}: {key}", getattr(cfg, key), value)})
+    return cfg
+
+
+def parse_override(text: str):
+    """'section.key=value' -> (section, key, value) with the value parsed as TOML
+    (bare words are taken as strings)."""
+    if "=" not in text:
+        raise ConfigError(f"--set {text!r}: expected section.key=value (for example numerics.cfl=1.0).")
+    path, raw = text.split("=", 1)
+    parts = path.strip().split(".")
+    if len(parts) != 2 or not all(parts):
+        raise ConfigError(f"--set {text!r}: expected section.key=value with one dot (for example run.t_end=2.0).")
+    raw = raw.strip()
+    try:
+        value = tomllib.loads(f"v = {raw}")["v"]
+    except tomllib.TOMLDecodeError:
+        value = raw
+    return parts[0], parts[1], value
+
+
+def apply_overrides(cfg: Config, overrides) -> Config:
+    for text in overrides or ():
+        sec, key, value = parse_override(text)
+        cfg = apply_mapping(cfg, {sec: {key: value}}, "--set")
+    return cfg
+
+
+def read_toml(path: Path) -> dict:
+    path = Path(path)
+    if not path.is_file():
+        raise ConfigError(f"{path}: case file not found.")
+    try:
+        with path.open("rb") as fh:
+            return tomllib.load(fh)
+    except tomllib.TOMLDecodeError as exc:
+        raise ConfigError(f"{path}: TOML syntax error: {exc}.") from None
+
+
+def describe(obj_cls) -> list[tuple[str, str, str, str]]:
+    """(key, default, unit, doc) rows of a config dataclass, for the README and `check`."""
+    rows = []
+    for f in fields(obj_cls):
+        default = f.default if f.default is not dataclasses.MISSING else ""
+        rows.append((f.name, _toml_value(default), f.metadata.get("unit", "-"), f.metadata.get("doc", "")))
+    return rows
+
+
+def is_config_section(obj) -> bool:
+    return is_dataclass(obj)

@@ -1,0 +1,145 @@
+"""Surface meshes: triangles in 3D, segments in the x-z plane in 2D.
+
+Orientation convention: face normals point *outward of the solid region the mesh
+bounds*, as in a CAD/STL file. For a tank the "solid" is the wall material around the
+water, so the normals of a tank mesh point out of the water; for a hull they point into
+the water. The wall builder flips them as needed (METHOD.md 2.5: wall normals point out
+of the fluid).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class TriangleMesh:
+    """vertices (nv, 3) [m], faces (nf, 3) vertex indices, counter-clockwise seen from
+    the side the normal points to."""
+
+    vertices: np.ndarray
+    faces: np.ndarray
+
+    dim = 3
+
+    @property
+    def corners(self) -> np.ndarray:
+        """(nf, 3 corners, 3 coords)."""
+        return self.vertices[self.faces]
+
+    @property
+    def cross(self) -> np.ndarray:
+        c = self.corners
+        return np.cross(c[:, 1] - c[:, 0], c[:, 2] - c[:, 0])
+
+    @property
+    def areas(self) -> np.ndarray:
+        return 0.5 * np.linalg.norm(self.cross, axis=1)
+
+    @property
+    def normals(self) -> np.ndarray:
+        x = self.cross
+        return x / np.linalg.norm(x, axis=1, keepdims=True)
+
+    @property
+    def centroids(self) -> np.ndarray:
+        return self.corners.mean(axis=1)
+
+    @property
+    def longest_edges(self) -> np.ndarray:
+        c = self.corners
+        e = np.stack([c[:, 1] - c[:, 0], c[:, 2] - c[:, 1], c[:, 0] - c[:, 2]], axis=1)
+        return np.linalg.norm(e, axis=2).max(axis=1)
+
+    def refined(self, max_edge: float) -> "TriangleMesh":
+        """Split every triangle into 4 (edge midpoints) until its longest edge <= max_edge.
+
+        Each triangle is split independently (the result is a triangle soup, which is all
+        the wall quadrature needs); the number of levels is chosen per triangle.
+        """
+        corners = self.corners
+        longest = self.longest_edges
+        levels = np.maximum(0, np.ceil(np.log2(np.maximum(longest / max_edge, 1.0)) - 1e-12))
+        out = []
+        for lev in np.unique(levels).astype(int):
+            c = corners[levels == lev]
+            for _ in range(lev):
+                a, b, d = c[:, 0], c[:, 1], c[:, 2]
+                ab, bd, da = 0.5 * (a + b), 0.5 * (b + d), 0.5 * (d + a)
+                c = np.concatenate(
+                    [
+                        np.stack([a, ab, da], 1),
+                        np.stack([ab, b, bd], 1),
+                        np.stack([da, bd, d], 1),
+                        np.stack([ab, bd, da], 1),
+                    ]
+                )
+            out.append(c)
+        tri = np.concatenate(out) if out else corners[:0]
+        return TriangleMesh(tri.reshape(-1, 3), np.arange(tri.shape[0] * 3).reshape(-1, 3))
+
+    def translated(self, offset) -> "TriangleMesh":
+        return TriangleMesh(self.vertices + np.asarray(offset, dtype=float), self.faces)
+
+    @staticmethod
+    def concatenate(meshes) -> "TriangleMesh":
+        verts, faces, off = [], [], 0
+        for m in meshes:
+            verts.append(m.vertices)
+            faces.append(m.faces + off)
+            off += m.vertices.shape[0]
+        return TriangleMesh(np.concatenate(verts), np.concatenate(faces))
+
+
+@dataclass(frozen=True)
+class SegmentMesh:
+    """2D boundary in the x-z plane: vertices (nv, 3) with y = 0, faces (nf, 2).
+
+    The normal of segment (a, b) is the direction (b - a) rotated clockwise in the
+    (x, z) plane: walking along a segment, the normal points to the right.
+    """
+
+    vertices: np.ndarray
+    faces: np.ndarray
+
+    dim = 2
+
+    @property
+    def corners(self) -> np.ndarray:
+        return self.vertices[self.faces]
+
+    @property
+    def areas(self) -> np.ndarray:
+        c = self.corners
+        return np.linalg.norm(c[:, 1] - c[:, 0], axis=1)
+
+    @property
+    def normals(self) -> np.ndarray:
+        c = self.corners
+        t = c[:, 1] - c[:, 0]
+        n = np.stack([t[:, 2], np.zeros(len(t)), -t[:, 0]], axis=1)
+        return n / np.linalg.norm(n, axis=1, keepdims=True)
+
+    @property
+    def centroids(self) -> np.ndarray:
+        return self.corners.mean(axis=1)
+
+    @property
+    def longest_edges(self) -> np.ndarray:
+        return self.areas
+
+    def refined(self, max_edge: float) -> "SegmentMesh":
+        c = self.corners
+        pieces = np.maximum(1, np.ceil(self.areas / max_edge - 1e-12)).astype(int)
+        out = []
+        for a, b, k in zip(c[:, 0], c[:, 1], pieces):
+            s = np.linspace(0.0, 1.0, k + 1)[:, None]
+            p = a + s * (b - a)
+            out.append(np.stack([p[:-1], p[1:]], axis=1))
+        seg = np.concatenate(out)
+        return SegmentMesh(seg.reshape(-1, 3), np.arange(seg.shape[0] * 2).reshape(-1, 2))
+
+    def translated(self, offset) -> "SegmentMesh":
+        return SegmentMesh(self.vertices + np.asarray(offset, dtype=float), self.faces)

@@ -1,0 +1,74 @@
+"""Particle snapshots in the VTKHDF format (ParaView >= 5.11), written with h5py.
+
+Layout (VTKHDF 2.x, UnstructuredGrid of vertex cells, one partition):
+
+    /VTKHDF  attrs Version = [2, 2], Type = "UnstructuredGrid"
+        NumberOfPoints (1,)   NumberOfCells (1,)   NumberOfConnectivityIds (1,)
+        Points (n, 3) float64
+        Connectivity (n,) int64 = 0..n-1     Offsets (n+1,) int64     Types (n,) uint8 = 1 (VTK_VERTEX)
+        PointData/<field>  (n,) or (n, 3)
+
+A ``.series`` JSON file (ParaView's file-series format) lists the snapshots and times.
+Files are written under a temporary name and renamed (atomic).
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import h5py
+import numpy as np
+
+from shipsph.io.atomic import atomic_path, write_text_atomic
+
+VTK_VERTEX = 1
+
+
+def write_vtkhdf(path, points: np.ndarray, point_data: dict, time: float | None = None) -> None:
+    """points: (n, 3); point_data: name -> (n,) or (n, 3) arrays."""
+    points = np.ascontiguousarray(points, dtype=np.float64)
+    n = points.shape[0]
+    with atomic_path(path) as tmp:
+        with h5py.File(tmp, "w") as f:
+            root = f.create_group("VTKHDF")
+            root.attrs["Version"] = np.array([2, 2], dtype=np.int64)
+            root.attrs.create("Type", np.bytes_("UnstructuredGrid"))
+            root.create_dataset("NumberOfPoints", data=np.array([n], dtype=np.int64))
+            root.create_dataset("NumberOfCells", data=np.array([n], dtype=np.int64))
+            root.create_dataset("NumberOfConnectivityIds", data=np.array([n], dtype=np.int64))
+            root.create_dataset("Points", data=points)
+            root.create_dataset("Connectivity", data=np.arange(n, dtype=np.int64))
+            root.create_dataset("Offsets", data=np.arange(n + 1, dtype=np.int64))
+            root.create_dataset("Types", data=np.full(n, VTK_VERTEX, dtype=np.uint8))
+            pd = root.create_group("PointData")
+            for name, arr in point_data.items():
+                arr = np.asarray(arr)
+                if arr.shape[0] != n:
+                    raise ValueError(f"point field {name!r} has {arr.shape[0]} values for {n} points")
+                pd.create_dataset(name, data=arr)
+            if time is not None:
+                fd = root.create_group("FieldData")
+                fd.create_dataset("TimeValue", data=np.array([time], dtype=np.float64))
+
+
+def read_vtkhdf(path) -> tuple[np.ndarray, dict, float | None]:
+    """Read a snapshot back: (points (n, 3), point_data, time)."""
+    with h5py.File(path, "r") as f:
+        root = f["VTKHDF"]
+        points = root["Points"][...]
+        data = {k: v[...] for k, v in root["PointData"].items()}
+        time = float(root["FieldData"]["TimeValue"][0]) if "FieldData" in root else None
+    return points, data, time
+
+
+class SeriesIndex:
+    """The ParaView ``.series`` time index, rewritten atomically after each snapshot."""
+
+    def __init__(self, path):
+        self.path = Path(path)
+        self.files: list[dict] = []
+
+    def add(self, filename: str, time: float) -> None:
+        self.files.append({"name": filename, "time": float(time)})
+        write_text_atomic(self.path, json.dumps({"file-series-version": "1.0", "files": self.files}, indent=1))

@@ -1,0 +1,192 @@
+"""Composition root: particles + delta-SPH scheme + walls + neighbour search.
+
+One time step (ARCHITECTURE.md section 5):
+
+    prepare    sort particles by (cell, id) on the global grid, build the cell list
+    k1         rates at t_n  ->  dt from the state at t_n (METHOD.md 1.7)
+    RK4        stages 2-4 reuse the cell list (valid while displacements < skin R / 2;
+               a stage that moves further is rejected and the step retried with dt/2)
+    end_step   wall clamp (R2), start-up velocity damping
+
+``rates`` evaluates one stage: EOS, pass 1 (B, L, grad rho), pass 2 (fluid terms),
+wall terms (boundary integrals, gamma), and the final combination.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from shipsph.boundaries import WallElements, WallOptions, add_wall_terms, clamp_to_walls, count_inside_walls
+from shipsph.boundaries.normal_flux import GammaTable
+from shipsph.integrate import RK4
+from shipsph.neighbours import CellGrid, build_cell_list
+from shipsph.particles import ParticleStore
+from shipsph.physics import (
+    SchemeParams,
+    compute_fluid_rates,
+    compute_gradients,
+    finish_rates,
+    pack_params,
+    pressure_from_density,
+    time_step,
+)
+
+
+@dataclass(frozen=True)
+class ModelOptions:
+    """Numerical options outside the scheme proper.
+
+    dx: particle spacing [m]; cfl: acoustic Courant number on h (METHOD 1.7, 1.5);
+    skin: neighbour-list skin as a fraction of R; clamp: R2 on/off; clamp_distance:
+    d_min as a fraction of dx (0.25); ramp_time: gravity ramp duration [s] (0 = off);
+    damping_time [s] and damping_rate zeta [1/s]: start-up velocity damping (0 = off).
+    """
+
+    dx: float
+    cfl: float = 1.5
+    skin: float = 0.2
+    clamp: bool = True
+    clamp_distance: float = 0.25
+    ramp_time: float = 0.0
+    damping_time: float = 0.0
+    damping_rate: float = 0.0
+    max_retries: int = 6
+
+
+@dataclass
+class StepStats:
+    clamp_events: int = 0
+    skin_retries: int = 0
+    steps: int = 0
+
+
+class Model:
+    def __init__(self, store: ParticleStore, scheme: SchemeParams, walls: WallElements | None,
+                 wall_options: WallOptions, grid: CellGrid, options: ModelOptions):
+        self.store = store
+        self.scheme = scheme
+        self.kernel = scheme.kernel
+        self.walls = walls if walls is not None else WallElements.empty(scheme.dim)
+        if wall_options.visibility is None:
+            wall_options = WallOptions(wall_options.gamma, 0.5 * options.dx, wall_options.gamma_min)
+        self.wall_options = wall_options
+        self.grid = grid
+        self.options = options
+        self.walls.sort_into(grid)
+        self.gamma_table = GammaTable(self.kernel)
+        self.integrator = RK4()
+        self.time = 0.0
+        self.step_count = 0
+        self.stats = StepStats()
+        self.cells = None
+        self._skin_limit2 = (0.5 * options.skin * self.kernel.radius) ** 2
+        self._alloc(store.data.shape[1])
+        self.last_dt = math.nan
+
+    # -- work arrays -------------------------------------------------------------------
+    def _alloc(self, cap: int) -> None:
+        self._cap = cap
+        self.vol = np.zeros(cap)
+        self.p = np.zeros(cap)
+        self.grad = np.zeros((3, cap))
+        self.lmin = np.zeros(cap)
+        self.drho = np.zeros(cap)
+        self.gradp = np.zeros((3, cap))
+        self.visc = np.zeros((3, cap))
+        self.gamma = np.ones(cap)
+
+    @property
+    def state(self) -> np.ndarray:
+        return self.store.state
+
+    # -- physics of one stage ----------------------------------------------------------
+    def gravity(self, t: float) -> np.ndarray:
+        g = np.asarray(self.scheme.gravity, dtype=float)
+        tr = self.options.ramp_time
+        if tr > 0.0 and t < tr:
+            g = g * 0.5 * (1.0 - math.cos(math.pi * t / tr))
+        return g
+
+    def rates(self, t: float, state: np.ndarray, out: np.ndarray) -> None:
+        n = self.store.n
+        sp = self.scheme
+        rho = state[6]
+        vol, p = self.vol[:n], self.p[:n]
+        np.divide(self.store.data[7, :n], rho, out=vol)
+        pressure_from_density(rho, sp.c0, sp.rho0, out=p)
+        g = self.gravity(t)
+        prm = pack_params(sp, gravity=g)
+        grad, lmin = self.grad[:, :n], self.lmin[:n]
+        compute_gradients(state, vol, self.cells, prm, grad, lmin)
+        drho, gradp, visc, gamma = self.drho[:n], self.gradp[:, :n], self.visc[:, :n], self.gamma[:n]
+        compute_fluid_rates(state, vol, p, grad, self.cells, prm, drho, gradp, visc)
+        add_wall_terms(state, p, self.cells, prm, self.walls, self.gamma_table, self.wall_options,
+                       drho, gradp, gamma)
+        finish_rates(state, gradp, visc, drho, gamma, g, out)
+
+    def accept_stage(self, state: np.ndarray, start: np.ndarray) -> bool:
+        d = state[0:3] - start[0:3]
+        return bool(np.max(np.einsum("kn,kn->n", d, d), initial=0.0) <= self._skin_limit2)
+
+    # -- one step ----------------------------------------------------------------------
+    def prepare(self) -> None:
+        """Sort by (cell, id) and build the cell list for the coming step."""
+        st = self.store
+        if st.data.shape[1] != self._cap:
+            self._alloc(st.data.shape[1])
+        perm, self.cells = build_cell_list(self.grid, st.positions, st.ids)
+        st.permute(perm)
+
+    def step(self, dt_max: float = math.inf) -> float:
+        """Advance one time step; returns the dt taken."""
+        self.prepare()
+        k1 = np.empty_like(self.state)
+        self.rates(self.time, self.state, k1)
+        o = self.options
+        dt = min(dt_max, time_step(self.kernel.h_ref, self.scheme.c0, o.cfl, self.scheme.alpha,
+                                   self.scheme.dim, k1[3:6]))
+        for _ in range(o.max_retries + 1):
+            if self.integrator.step(self, self.time, dt, k1=k1):
+                break
+            self.stats.skin_retries += 1
+            dt *= 0.5
+        else:
+            raise FloatingPointError(
+                f"particles moved more than the neighbour skin even with dt = {dt:.3e} s at t = {self.time:.4f} s"
+            )
+        self.time += dt
+        self.step_count += 1
+        self.stats.steps += 1
+        self.last_dt = dt
+        self.end_step(dt)
+        return dt
+
+    def end_step(self, dt: float) -> None:
+        o = self.options
+        if o.clamp and self.walls.n:
+            cell = self.grid.cell_ids(self.store.positions)
+            self.stats.clamp_events += clamp_to_walls(
+                self.store.live, cell, self.grid, self.walls, o.clamp_distance * o.dx, 0.5 * o.dx
+            )
+        if o.damping_rate > 0.0 and self.time < o.damping_time:
+            self.store.velocities[...] *= max(0.0, 1.0 - o.damping_rate * dt)
+
+    # -- derived fields for output and diagnostics ---------------------------------------
+    def refresh_derived(self) -> None:
+        """Recompute p, V, gamma, lambda_min for the current state (for output)."""
+        self.prepare()
+        k = np.empty_like(self.state)
+        self.rates(self.time, self.state, k)
+        self.last_rates = k
+
+    def inside_walls(self) -> int:
+        if self.walls.n == 0:
+            return 0
+        cell = self.grid.cell_ids(self.store.positions)
+        return count_inside_walls(self.store.live, cell, self.grid, self.walls, self.kernel.radius)
+
+    def outside_domain(self) -> int:
+        return int(self.grid.outside(self.store.positions).sum())

@@ -1,0 +1,6 @@
+"""Cell-linked lists on a grid aligned to a global origin."""
+
+from shipsph.neighbours.cells import CellGrid, CellList, brute_force_pairs, build_cell_list
+from shipsph.neighbours.count import count_neighbours
+
+__all__ = ["CellGrid", "CellList", "build_cell_list", "brute_force_pairs", "count_neighbours"]

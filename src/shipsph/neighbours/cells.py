@@ -1,0 +1,103 @@
+"""Cell grid and cell lists.
+
+The grid is aligned to a global origin and has cubic cells of side
+``R (1 + skin)``, so that one cell list built at the start of a time step stays valid for
+all four RK stages as long as no particle moves more than ``skin R / 2`` during the step
+(the model checks this and retries the step with a smaller dt otherwise).
+
+Particles are sorted by (cell, global id): the summation order of every gather loop is
+then a function of the global state only, identical on 1 or N ranks and thread counts.
+Cells are numbered ``c = ix + nx (iy + ny iz)``, so the three x-adjacent cells of a row
+are one contiguous strip of the sorted arrays (ARCHITECTURE.md section 6).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class CellGrid:
+    """A global grid: ``origin`` (3,) [m], cubic ``cell`` size [m], ``shape`` (nx, ny, nz).
+
+    In 2D (x-z plane) ny = 1.
+    """
+
+    origin: tuple
+    cell: float
+    shape: tuple
+
+    @classmethod
+    def covering(cls, lo, hi, cell: float, dim: int, margin_cells: int = 1) -> "CellGrid":
+        """The grid covering the box [lo, hi] plus ``margin_cells`` on every side."""
+        lo = np.asarray(lo, dtype=float)
+        hi = np.asarray(hi, dtype=float)
+        origin = lo - margin_cells * cell
+        n = np.ceil((hi - origin) / cell).astype(int) + margin_cells
+        n = np.maximum(n, 1)
+        if dim == 2:
+            origin[1] = -0.5 * cell
+            n[1] = 1
+        return cls(tuple(float(v) for v in origin), float(cell), tuple(int(v) for v in n))
+
+    @property
+    def n_cells(self) -> int:
+        nx, ny, nz = self.shape
+        return nx * ny * nz
+
+    @property
+    def shape_array(self) -> np.ndarray:
+        return np.asarray(self.shape, dtype=np.int64)
+
+    def cell_coords(self, pos: np.ndarray) -> np.ndarray:
+        """Integer cell coordinates (3, n), clamped to the grid."""
+        o = np.asarray(self.origin)[:, None]
+        ijk = np.floor((pos - o) / self.cell).astype(np.int64)
+        for a in range(3):
+            np.clip(ijk[a], 0, self.shape[a] - 1, out=ijk[a])
+        return ijk
+
+    def cell_ids(self, pos: np.ndarray) -> np.ndarray:
+        ijk = self.cell_coords(pos)
+        nx, ny, _ = self.shape
+        return ijk[0] + nx * (ijk[1] + ny * ijk[2])
+
+    def outside(self, pos: np.ndarray) -> np.ndarray:
+        """Mask of points outside the grid box (they would be clamped to edge cells)."""
+        o = np.asarray(self.origin)[:, None]
+        ext = (np.asarray(self.shape) * self.cell)[:, None]
+        rel = pos - o
+        return np.any((rel < 0.0) | (rel >= ext), axis=0)
+
+
+@dataclass
+class CellList:
+    """Sorted cell membership: particle i of the sorted arrays lives in ``cell[i]``;
+    cell c holds the particles ``start[c]:start[c+1]``."""
+
+    grid: CellGrid
+    cell: np.ndarray  # int64 (n,)
+    start: np.ndarray  # int64 (n_cells + 1,)
+
+
+def build_cell_list(grid: CellGrid, pos: np.ndarray, gid: np.ndarray):
+    """Sort points by (cell, gid). Returns (perm, CellList) with perm the new->old map."""
+    cell = grid.cell_ids(pos)
+    gmax = int(gid.max()) + 1 if gid.size else 1
+    key = cell * gmax + gid  # int64, unique; cells * ids stays far below 2**63
+    perm = np.argsort(key, kind="stable")
+    cell = cell[perm]
+    counts = np.bincount(cell, minlength=grid.n_cells)
+    start = np.zeros(grid.n_cells + 1, dtype=np.int64)
+    np.cumsum(counts, out=start[1:])
+    return perm, CellList(grid, cell, start)
+
+
+def brute_force_pairs(pos: np.ndarray, radius: float):
+    """All ordered pairs (i, j), i != j, with |r_i - r_j| < radius (O(N^2); tests only)."""
+    d = pos[:, :, None] - pos[:, None, :]
+    r2 = np.einsum("knm,knm->nm", d, d)
+    i, j = np.nonzero((r2 < radius * radius) & ~np.eye(pos.shape[1], dtype=bool))
+    return i, j

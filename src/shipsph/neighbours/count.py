@@ -1,0 +1,45 @@
+"""Neighbour counts through the cell list (diagnostics and tests)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from shipsph.backend import parallel, prange
+
+
+@parallel
+def _count(n, pos, cell, start, shape, r2max, out):
+    nx, ny, nz = shape[0], shape[1], shape[2]
+    for i in prange(n):
+        c = cell[i]
+        ix = c % nx
+        t = c // nx
+        iy = t % ny
+        iz = t // ny
+        x0 = max(ix - 1, 0)
+        x1 = min(ix + 1, nx - 1)
+        k = 0
+        for jz in range(max(iz - 1, 0), min(iz + 2, nz)):
+            for jy in range(max(iy - 1, 0), min(iy + 2, ny)):
+                row = nx * (jy + ny * jz)
+                for j in range(start[row + x0], start[row + x1 + 1]):
+                    dx = pos[0, j] - pos[0, i]
+                    dy = pos[1, j] - pos[1, i]
+                    dz = pos[2, j] - pos[2, i]
+                    r2 = dx * dx + dy * dy + dz * dz
+                    if r2 < r2max and j != i:
+                        k += 1
+        out[i] = k
+
+
+def count_neighbours(pos: np.ndarray, cells, radius: float) -> np.ndarray:
+    """Number of j != i with |r_i - r_j| < radius, for points sorted as in ``cells``.
+
+    radius must not exceed the cell size of ``cells.grid``.
+    """
+    if radius > cells.grid.cell * (1 + 1e-12):
+        raise ValueError("radius larger than the cell size")
+    n = pos.shape[1]
+    out = np.zeros(n, dtype=np.int64)
+    _count(n, np.ascontiguousarray(pos), cells.cell, cells.start, cells.grid.shape_array, radius * radius, out)
+    return out

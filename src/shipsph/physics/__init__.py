@@ -1,0 +1,24 @@
+"""The delta-SPH scheme (Antuono et al. 2010; METHOD.md section 1).
+
+No numba import here: loops are compiled through ``shipsph.backend``.
+"""
+
+from shipsph.physics.eos import pressure_from_density, hydrostatic_density
+from shipsph.physics.params import SchemeParams, pack_params
+from shipsph.physics.passes import (
+    compute_gradients,
+    compute_fluid_rates,
+    finish_rates,
+)
+from shipsph.physics.timestep import time_step
+
+__all__ = [
+    "SchemeParams",
+    "pack_params",
+    "pressure_from_density",
+    "hydrostatic_density",
+    "compute_gradients",
+    "compute_fluid_rates",
+    "finish_rates",
+    "time_step",
+]

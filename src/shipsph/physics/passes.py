@@ -1,0 +1,182 @@
+"""The two gather passes of one RK stage (METHOD.md 1.3-1.5).
+
+Pass 1 (``compute_gradients``): renormalisation matrix B_i, its guarded inverse L_i and
+the renormalised density gradient <grad rho>^L_i = L_i sum_j (rho_j - rho_i) F_ij V_j r_ji.
+
+Pass 2 (``compute_fluid_rates``): the particle-particle part of
+    continuity   drho_i = -rho_i sum_j (u_j - u_i).r_ji F_ij V_j + delta h c0 D_i
+                 D_i    = sum_j [2 (rho_j - rho_i) - (grad_i + grad_j).r_ji] F_ij V_j
+    momentum     gradp_i = sum_j (p_j + p_i) F_ij V_j r_ji
+    viscosity    visc_i = (alpha h c0 rho0 / rho_i) sum_j pi_ij F_ij V_j r_ji,
+                 pi_ij = (u_j - u_i).r_ji / |r_ji|^2
+Wall (boundary-integral) terms are added by ``shipsph.boundaries``; ``finish_rates``
+combines everything into d(x, u, rho)/dt.
+
+Both passes are gathers over the 9 (3D) or 3 (2D) x-strips of neighbour cells: each
+particle writes only its own outputs (no pair symmetry, no atomics). The inner loop is
+branch-free: pairs beyond the support (or j = i) are masked, not skipped.
+Sign convention (METHOD.md 0.1): r_ji = r_j - r_i, grad_i W_ij = F_ij r_ji, F >= 0.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from shipsph.backend import parallel, prange
+from shipsph.kernels import kernel_wf
+from shipsph.physics.linalg import sym_inverse_guarded
+from shipsph.physics.params import (
+    ALPHA_HC0_RHO0,
+    DELTA_HC0,
+    DET_MIN,
+    DIM,
+    INV_H2,
+    KC,
+    KID,
+    LMIN_MIN,
+    R2,
+)
+
+
+@parallel
+def _gradients(n, data, vol, cell, start, shape, prm, grad, lmin):
+    kid = int(prm[KID])
+    inv_h2, kc, r2max = prm[INV_H2], prm[KC], prm[R2]
+    dim = int(prm[DIM])
+    nx, ny, nz = shape[0], shape[1], shape[2]
+    for i in prange(n):
+        xi, yi, zi, rhoi = data[0, i], data[1, i], data[2, i], data[6, i]
+        c = cell[i]
+        ix = c % nx
+        t = c // nx
+        iy = t % ny
+        iz = t // ny
+        x0 = max(ix - 1, 0)
+        x1 = min(ix + 1, nx - 1)
+        bxx = bxy = bxz = byy = byz = bzz = 0.0
+        gx = gy = gz = 0.0
+        for jz in range(max(iz - 1, 0), min(iz + 2, nz)):
+            for jy in range(max(iy - 1, 0), min(iy + 2, ny)):
+                row = nx * (jy + ny * jz)
+                a = np.uint64(start[row + x0])
+                b = np.uint64(start[row + x1 + 1])
+                for j in range(a, b):
+                    dx = data[0, j] - xi
+                    dy = data[1, j] - yi
+                    dz = data[2, j] - zi
+                    r2 = dx * dx + dy * dy + dz * dz
+                    w, f = kernel_wf(kid, r2, inv_h2, kc)
+                    fv = f * vol[j] if (r2 < r2max and r2 > 0.0) else 0.0
+                    bxx += fv * dx * dx
+                    bxy += fv * dx * dy
+                    bxz += fv * dx * dz
+                    byy += fv * dy * dy
+                    byz += fv * dy * dz
+                    bzz += fv * dz * dz
+                    drho = (data[6, j] - rhoi) * fv
+                    gx += drho * dx
+                    gy += drho * dy
+                    gz += drho * dz
+        lxx, lxy, lxz, lyy, lyz, lzz, lm = sym_inverse_guarded(
+            dim, bxx, bxy, bxz, byy, byz, bzz, prm[DET_MIN], prm[LMIN_MIN]
+        )
+        grad[0, i] = lxx * gx + lxy * gy + lxz * gz
+        grad[1, i] = lxy * gx + lyy * gy + lyz * gz
+        grad[2, i] = lxz * gx + lyz * gy + lzz * gz
+        lmin[i] = lm
+
+
+@parallel
+def _fluid_rates(n, data, vol, p, grad, cell, start, shape, prm, drho_out, gradp, visc):
+    kid = int(prm[KID])
+    inv_h2, kc, r2max = prm[INV_H2], prm[KC], prm[R2]
+    dhc0, ahc0r0 = prm[DELTA_HC0], prm[ALPHA_HC0_RHO0]
+    nx, ny, nz = shape[0], shape[1], shape[2]
+    for i in prange(n):
+        xi, yi, zi = data[0, i], data[1, i], data[2, i]
+        ui, vi, wi, rhoi = data[3, i], data[4, i], data[5, i], data[6, i]
+        pi_ = p[i]
+        gix, giy, giz = grad[0, i], grad[1, i], grad[2, i]
+        c = cell[i]
+        ix = c % nx
+        t = c // nx
+        iy = t % ny
+        iz = t // ny
+        x0 = max(ix - 1, 0)
+        x1 = min(ix + 1, nx - 1)
+        div = dd = 0.0
+        px = py = pz = 0.0
+        vx = vy = vz = 0.0
+        for jz in range(max(iz - 1, 0), min(iz + 2, nz)):
+            for jy in range(max(iy - 1, 0), min(iy + 2, ny)):
+                row = nx * (jy + ny * jz)
+                a = np.uint64(start[row + x0])
+                b = np.uint64(start[row + x1 + 1])
+                for j in range(a, b):
+                    dx = data[0, j] - xi
+                    dy = data[1, j] - yi
+                    dz = data[2, j] - zi
+                    r2 = dx * dx + dy * dy + dz * dz
+                    w, f = kernel_wf(kid, r2, inv_h2, kc)
+                    inside = r2 < r2max and r2 > 0.0
+                    fv = f * vol[j] if inside else 0.0
+                    inv_r2 = 1.0 / r2 if inside else 0.0
+                    du = data[3, j] - ui
+                    dv = data[4, j] - vi
+                    dw = data[5, j] - wi
+                    ur = du * dx + dv * dy + dw * dz
+                    div += ur * fv
+                    dd += (
+                        2.0 * (data[6, j] - rhoi)
+                        - ((gix + grad[0, j]) * dx + (giy + grad[1, j]) * dy + (giz + grad[2, j]) * dz)
+                    ) * fv
+                    ps = (p[j] + pi_) * fv
+                    px += ps * dx
+                    py += ps * dy
+                    pz += ps * dz
+                    pv = ur * inv_r2 * fv
+                    vx += pv * dx
+                    vy += pv * dy
+                    vz += pv * dz
+        drho_out[i] = -rhoi * div + dhc0 * dd
+        gradp[0, i] = px
+        gradp[1, i] = py
+        gradp[2, i] = pz
+        s = ahc0r0 / rhoi
+        visc[0, i] = s * vx
+        visc[1, i] = s * vy
+        visc[2, i] = s * vz
+
+
+def compute_gradients(data, vol, cells, prm, grad, lmin, n=None) -> None:
+    """Pass 1 for the first ``n`` particles (all live ones by default).
+
+    data: (>=7, N) block (x, y, z, u, v, w, rho); vol: (N,) volumes m/rho [m^d];
+    cells: CellList of the sorted particles; grad (3, N) and lmin (N,) are written.
+    """
+    n = data.shape[1] if n is None else n
+    _gradients(n, data, vol, cells.cell, cells.start, cells.grid.shape_array, prm, grad, lmin)
+
+
+def compute_fluid_rates(data, vol, p, grad, cells, prm, drho, gradp, visc, n=None) -> None:
+    """Pass 2 (particle-particle terms) for the first ``n`` particles."""
+    n = data.shape[1] if n is None else n
+    _fluid_rates(
+        n, data, vol, p, grad, cells.cell, cells.start, cells.grid.shape_array, prm, drho, gradp, visc
+    )
+
+
+def finish_rates(state, gradp, visc, drho, gamma, gravity, out) -> None:
+    """d(x, y, z, u, v, w, rho)/dt into ``out`` (7, n):
+
+        dr/dt = u,   du/dt = -gradp / (gamma rho) + g + visc,   drho/dt = drho
+    gamma = 1 away from walls (METHOD.md 2.4 R1; all ones reproduces the seed literally).
+    """
+    rho = state[6]
+    out[0:3] = state[3:6]
+    inv = 1.0 / (gamma * rho)
+    for a in range(3):
+        np.multiply(gradp[a], -inv, out=out[3 + a])
+        out[3 + a] += visc[a]
+        out[3 + a] += gravity[a]
+    out[6] = drho
