@@ -9,6 +9,7 @@ from shipsph.physics.passes import (
     compute_gradients,
     compute_fluid_rates,
     finish_rates,
+    renormalisation_matrix,
 )
 from shipsph.physics.timestep import time_step
 
@@ -20,5 +21,6 @@ __all__ = [
     "compute_gradients",
     "compute_fluid_rates",
     "finish_rates",
+    "renormalisation_matrix",
     "time_step",
 ]

@@ -180,3 +180,46 @@ def finish_rates(state, gradp, visc, drho, gamma, gravity, out) -> None:
         out[3 + a] += visc[a]
         out[3 + a] += gravity[a]
     out[6] = drho
+
+
+@parallel
+def _matrix(n, data, vol, cell, start, shape, prm, out):
+    kid = int(prm[KID])
+    inv_h2, kc, r2max = prm[INV_H2], prm[KC], prm[R2]
+    nx, ny, nz = shape[0], shape[1], shape[2]
+    for i in prange(n):
+        xi, yi, zi = data[0, i], data[1, i], data[2, i]
+        c = cell[i]
+        ix = c % nx
+        t = c // nx
+        iy = t % ny
+        iz = t // ny
+        x0 = max(ix - 1, 0)
+        x1 = min(ix + 1, nx - 1)
+        bxx = bxy = bxz = byy = byz = bzz = 0.0
+        for jz in range(max(iz - 1, 0), min(iz + 2, nz)):
+            for jy in range(max(iy - 1, 0), min(iy + 2, ny)):
+                row = nx * (jy + ny * jz)
+                for j in range(np.uint64(start[row + x0]), np.uint64(start[row + x1 + 1])):
+                    dx = data[0, j] - xi
+                    dy = data[1, j] - yi
+                    dz = data[2, j] - zi
+                    r2 = dx * dx + dy * dy + dz * dz
+                    w, f = kernel_wf(kid, r2, inv_h2, kc)
+                    fv = f * vol[j] if (r2 < r2max and r2 > 0.0) else 0.0
+                    bxx += fv * dx * dx
+                    bxy += fv * dx * dy
+                    bxz += fv * dx * dz
+                    byy += fv * dy * dy
+                    byz += fv * dy * dz
+                    bzz += fv * dz * dz
+        out[0, i], out[1, i], out[2, i] = bxx, bxy, bxz
+        out[3, i], out[4, i], out[5, i] = byy, byz, bzz
+
+
+def renormalisation_matrix(data, vol, cells, prm, n=None) -> np.ndarray:
+    """B_i = sum_j F_ij V_j r_ji (x) r_ji as (6, n) rows xx, xy, xz, yy, yz, zz (METHOD 1.3)."""
+    n = data.shape[1] if n is None else n
+    out = np.zeros((6, n))
+    _matrix(n, data, vol, cells.cell, cells.start, cells.grid.shape_array, prm, out)
+    return out

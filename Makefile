@@ -1,0 +1,30 @@
+# shipsph: `make run` sets everything up and runs the default case; `make test` runs the suite.
+PYTHON ?= python3
+VENV   ?= .venv
+BIN    := $(VENV)/bin
+OUT    ?= results/dambreak3d
+
+.PHONY: run test test-all venv clean bench
+
+$(BIN)/shipsph: pyproject.toml
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --upgrade pip
+	$(BIN)/python -m pip install --quiet -e ".[dev]"
+	touch $(BIN)/shipsph
+
+venv: $(BIN)/shipsph
+
+run: venv
+	$(BIN)/shipsph run dambreak3d --out $(OUT) --figure
+
+test: venv
+	$(BIN)/python -m pytest -m "not slow" -q
+
+test-all: venv
+	$(BIN)/python -m pytest -q
+
+bench: venv
+	$(BIN)/python benchmarks/bench_dambreak3d.py
+
+clean:
+	rm -rf $(VENV) results .pytest_cache

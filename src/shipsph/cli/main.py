@@ -1,0 +1,122 @@
+"""``shipsph``: run, check, cases, info.
+
+User mistakes (bad case file, unknown key, a run that blows up) print one paragraph and
+exit with status 2 (3 for a blow-up); internal errors keep their traceback.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from pathlib import Path
+
+from shipsph import __version__
+from shipsph.config import ConfigError
+
+EXIT_USER = 2
+EXIT_BLOWUP = 3
+
+
+def _parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="shipsph", description="delta-SPH free-surface solver for ship flows")
+    p.add_argument("--version", action="version", version=f"shipsph {__version__}")
+    sub = p.add_subparsers(dest="command", required=True)
+    run = sub.add_parser("run", help="run a built-in case or a case file")
+    run.add_argument("case", help="built-in case name (see `shipsph cases`) or a .toml case file")
+    run.add_argument("--set", action="append", default=[], metavar="SECTION.KEY=VALUE",
+                     help="override one configuration value (repeatable)")
+    run.add_argument("--out", default=None, help="output folder (default: results/CASE)")
+    run.add_argument("--figure", action="store_true", help="save a picture of the final state")
+    chk = sub.add_parser("check", help="validate a case and print its size and cost")
+    chk.add_argument("case")
+    chk.add_argument("--set", action="append", default=[], metavar="SECTION.KEY=VALUE")
+    sub.add_parser("cases", help="list the built-in cases")
+    sub.add_parser("info", help="version, threading and MPI availability")
+    return p
+
+
+def main(argv=None) -> int:
+    args = _parser().parse_args(argv)
+    try:
+        return {"run": _run, "check": _check, "cases": _cases, "info": _info}[args.command](args)
+    except ConfigError as exc:
+        print(f"shipsph: error: {exc}", file=sys.stderr)
+        return EXIT_USER
+    except KeyboardInterrupt:
+        print("shipsph: interrupted", file=sys.stderr)
+        return 130
+
+
+def _run(args) -> int:
+    from shipsph import cases
+    from shipsph.simulation import SimulationError
+
+    cfg = cases.load_config(args.case, args.set)
+    sim = cases.build(cfg)
+    out = Path(args.out) if args.out else Path("results") / cfg.case
+    print(f"shipsph {__version__}: {cfg.case}, {sim.model.store.n} particles, "
+          f"{sim.model.walls.n} wall elements -> {out}", file=sys.stderr)
+    try:
+        result = sim.run(out)
+    except SimulationError as exc:
+        print(f"shipsph: error: {exc}", file=sys.stderr)
+        return EXIT_BLOWUP
+    last = result.rows[-1]
+    print(f"done: t = {last['time']:.4g} s in {result.steps} steps, {result.wall_seconds:.1f} s wall; "
+          f"max|u| = {last['max_u']:.3g} m/s, clamp events {last['clamp_events']}, "
+          f"inside walls {last['inside_walls']}", file=sys.stderr)
+    if args.figure:
+        from shipsph.io.figures import plot_particles
+
+        path = out / "final_state.png"
+        plot_particles(sim.model, path, title=f"{cfg.case}, t = {sim.model.time:.3f} s")
+        print(f"figure: {path}", file=sys.stderr)
+    return 0
+
+
+def _check(args) -> int:
+    from shipsph import cases
+    from shipsph.physics import time_step
+
+    cfg = cases.load_config(args.case, args.set)
+    sim = cases.build(cfg)
+    m = sim.model
+    dt = time_step(m.kernel.h_ref, m.scheme.c0, cfg.numerics.cfl, m.scheme.alpha, m.scheme.dim, None)
+    steps = math.ceil(cfg.run.t_end / dt)
+    mem = m.store.data.nbytes + m.store.n * (8 * 16)
+    # measured on the 2-core development machine: ~0.4 M particle-evaluations/s (see benchmarks/)
+    rate = 0.4e6 if m.scheme.dim == 3 else 1.0e6
+    est = steps * 4 * m.store.n / rate
+    print(json.dumps({
+        "case": cfg.case, "particles": m.store.n, "wall_elements": m.walls.n,
+        "memory_MB": round(mem / 2**20, 2), "dt_s": dt, "steps": steps,
+        "estimated_run_time_s": round(est, 1), "config_sha256": cfg.digest(),
+    }, indent=1))
+    return 0
+
+
+def _cases(args) -> int:
+    from shipsph import cases
+
+    for name, desc in cases.list_cases().items():
+        print(f"{name:16s} {desc}")
+    return 0
+
+
+def _info(args) -> int:
+    from shipsph.backend import threading_info
+
+    try:
+        import mpi4py  # noqa: F401
+
+        mpi = f"mpi4py {mpi4py.__version__}"
+    except ImportError:
+        mpi = "not installed (pip install 'shipsph[mpi]')"
+    print(json.dumps({"shipsph": __version__, **threading_info(), "mpi": mpi}, indent=1))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,53 @@
+"""Cell lists against brute force; neighbour counts at h/dx = 1.33."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from shipsph.kernels import make_kernel
+from shipsph.neighbours import CellGrid, brute_force_pairs, build_cell_list, count_neighbours
+
+DX = 0.1
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+def test_cell_list_equals_brute_force(dim):
+    rng = np.random.default_rng(1)
+    n = 900 if dim == 3 else 500
+    pos = rng.uniform(0, 1.0, (3, n))
+    if dim == 2:
+        pos[1] = 0.0
+    radius = 0.13
+    grid = CellGrid.covering([0, 0, 0], [1, 1 if dim == 3 else 0, 1], radius * 1.1, dim)
+    gid = rng.permutation(n).astype(np.int64)
+    perm, cells = build_cell_list(grid, pos, gid)
+    sorted_pos = pos[:, perm]
+    # sorted by cell, then by global id inside a cell
+    key = cells.cell * n + gid[perm]
+    assert np.all(np.diff(key) > 0)
+    got = count_neighbours(sorted_pos, cells, radius)
+    i, _ = brute_force_pairs(sorted_pos, radius)
+    want = np.bincount(i, minlength=n)
+    np.testing.assert_array_equal(got, want)
+
+
+@pytest.mark.parametrize("dim,lattice_count,nominal", [(3, 250, 266), (2, 44, 50)])
+def test_neighbour_counts_at_h_over_dx_133(dim, lattice_count, nominal):
+    """On the lattice a particle has 250 (3D) / 44 (2D) neighbours within R = 3h; the mean
+    count around arbitrary points is the seed's (4/3) pi (R/dx)^3 = 266 (pi (R/dx)^2 = 50)."""
+    k = make_kernel("gaussian", 1.33 * DX, dim)
+    m = 16
+    g = (np.arange(m) + 0.5) * DX
+    axes = [g, g if dim == 3 else np.zeros(1), g]
+    lat = np.stack([a.ravel() for a in np.meshgrid(*axes, indexing="ij")])
+    centre = np.argmin(np.sum((lat - 0.8) ** 2 * np.array([[1], [1 if dim == 3 else 0], [1]]), axis=0))
+    d = lat - lat[:, centre : centre + 1]
+    r = np.sqrt(np.sum(d * d, axis=0))
+    assert int(np.sum((r < k.radius) & (r > 0))) == lattice_count
+    rng = np.random.default_rng(3)
+    probes = 0.8 + DX * rng.uniform(-0.5, 0.5, (3, 4000))
+    if dim == 2:
+        probes[1] = 0.0
+    counts = [np.sum(np.sum((lat - p[:, None]) ** 2, axis=0) < k.radius**2) for p in probes.T]
+    assert np.mean(counts) == pytest.approx(nominal, rel=0.01)
