@@ -1,0 +1,98 @@
+"""Wall elements, the geometric gamma and the boundary-integral terms (METHOD.md 2)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from shipsph.boundaries import flat_wall_gamma, gamma_at, walls_from_mesh
+from shipsph.geometry import SegmentMesh, TriangleMesh, box_tank, rectangle_tank
+from shipsph.kernels import make_kernel
+
+DX = 0.02
+
+
+def test_closed_box_fluxes_cancel_and_areas_add_up():
+    tank = box_tank(0.3, 0.2, 0.25, DX / 2)
+    lid = TriangleMesh(
+        np.array([[0, 0, 0.25], [0.3, 0, 0.25], [0.3, 0.2, 0.25], [0, 0.2, 0.25]]),
+        np.array([[0, 1, 2], [0, 2, 3]]),
+    )
+    closed = TriangleMesh.concatenate([tank, lid])
+    walls = walls_from_mesh(closed, DX / 2)
+    area = 2 * (0.3 * 0.2 + 0.3 * 0.25 + 0.2 * 0.25)
+    assert walls.area.sum() == pytest.approx(area, rel=1e-12)
+    assert np.abs(walls.total_flux_vector()).max() < 1e-13
+    assert walls.size.max() <= DX / 2 * (1 + 1e-12)
+
+
+def test_refinement_keeps_area_and_bounds_edges():
+    tri = TriangleMesh(np.array([[0, 0, 0], [1.0, 0, 0], [0.2, 0.7, 0.1]]), np.array([[0, 1, 2]]))
+    fine = tri.refined(0.05)
+    assert fine.areas.sum() == pytest.approx(tri.areas.sum(), rel=1e-12)
+    assert fine.longest_edges.max() <= 0.05
+    np.testing.assert_allclose(fine.normals, np.broadcast_to(tri.normals, fine.normals.shape), atol=1e-12)
+
+
+def test_tank_normals_point_out_of_the_water():
+    w2 = walls_from_mesh(rectangle_tank(1.0, 0.5), DX / 2)
+    w3 = walls_from_mesh(box_tank(1.0, 0.6, 0.5, DX / 2), DX / 2)
+    for w, inside in ((w2, np.array([0.5, 0.0, 0.25])), (w3, np.array([0.5, 0.3, 0.25]))):
+        assert np.all(((w.pos - inside[:, None]) * w.normal).sum(axis=0) > 0)
+
+
+@pytest.mark.parametrize("name", ["gaussian", "wendland"])
+@pytest.mark.parametrize("dim", [2, 3])
+def test_gamma_quadrature_matches_flat_wall(name, dim):
+    """gamma by boundary quadrature (with sub-sampling) vs the analytic flat-wall value,
+    within 1 % for d >= 0.1 h (METHOD.md 9.0)."""
+    k = make_kernel(name, 1.33 * DX if name == "gaussian" else 2.0 * DX, dim)
+    L = 3 * k.radius
+    if dim == 2:
+        mesh = SegmentMesh(np.array([[-L, 0, 0], [L, 0, 0.0]]), np.array([[0, 1]]))  # normal -z
+    else:
+        mesh = TriangleMesh(np.array([[-L, -L, 0], [L, -L, 0], [L, L, 0], [-L, L, 0.0]]),
+                            np.array([[0, 2, 1], [0, 3, 2]]))
+    walls = walls_from_mesh(mesh, DX / 2)
+    assert np.allclose(walls.normal[2], -1.0)
+    d = np.array([0.1, 0.25, 0.5, 0.75, 1.0, 1.5, 2.0]) * k.h
+    pts = np.zeros((3, d.size))
+    pts[0] = 0.123 * DX  # off the element pattern
+    pts[2] = d
+    got = gamma_at(pts, walls, k)
+    want = flat_wall_gamma(d, k)
+    np.testing.assert_allclose(got, want, rtol=0.01)
+    if name == "gaussian":
+        # METHOD.md 2.4 quotes (1 + erf(d/h))/2 "to 1e-4": that is exact for the untruncated
+        # Gaussian; the kernel truncated at 3h (and renormalised) differs by up to 6e-4.
+        from math import erf
+
+        np.testing.assert_allclose(want, [0.5 * (1 + erf(v / k.h)) for v in d], atol=1e-3)
+
+
+def test_wall_terms_balance_hydrostatic_pressure_in_the_continuum_limit():
+    """At rest over a flat floor, the wall term of grad p supplies the weight (sign check of
+    seed eq. 10): a particle above the floor is pushed up (-n = +z)."""
+    from shipsph.boundaries import WallOptions, add_wall_terms
+    from shipsph.boundaries.normal_flux import GammaTable
+    from shipsph.neighbours import CellGrid, build_cell_list
+    from shipsph.physics import SchemeParams, pack_params
+
+    k = make_kernel("gaussian", 1.33 * DX, 2)
+    walls = walls_from_mesh(rectangle_tank(1.0, 0.5), DX / 2)
+    grid = CellGrid.covering([0, 0, 0], [1, 0, 0.5], k.radius, 2)
+    walls.sort_into(grid)
+    data = np.zeros((7, 1))
+    data[0, 0], data[2, 0], data[6, 0] = 0.5, DX / 2, 1000.0
+    _, cells = build_cell_list(grid, data[0:3], np.zeros(1, dtype=np.int64))
+    prm = pack_params(SchemeParams(k, 1000.0, 20.0, gravity=(0, 0, -9.81)))
+    drho, gradp, gamma = np.zeros(1), np.zeros((3, 1)), np.zeros(1)
+    p = np.array([1000.0 * 9.81 * 0.3])
+    add_wall_terms(data, p, cells, prm, walls, GammaTable(k), WallOptions(visibility=DX), drho, gradp, gamma)
+    assert gradp[2, 0] < 0  # -grad p / rho points up
+    assert gradp[0, 0] == pytest.approx(0.0, abs=1e-9 * abs(gradp[2, 0]))
+    assert 0.6 < gamma[0] < 0.8  # flat-wall value at d = dx/2 = 0.376 h is 0.70
+    data[5, 0] = -0.1  # approaching the floor: compression (drho > 0)
+    drho[:] = 0
+    add_wall_terms(data, p, cells, prm, walls, GammaTable(k), WallOptions(visibility=DX), drho, gradp, gamma)
+    assert drho[0] > 0
