@@ -22,7 +22,7 @@ def lattice_setup(n_side: int, dim: int, dx: float = 0.1, kernel: str = "gaussia
     k = make_kernel(kernel, h_over_dx * dx, dim)
     st = ParticleStore(len(pos))
     st.add(pos, 0.0, 1000.0, 1000.0 * dx**dim)
-    grid = CellGrid.covering([0, 0, 0], hi, k.radius, dim)
+    grid = CellGrid.covering([0, 0, 0], hi, k.radius, dim, reach=2)
     perm, cells = build_cell_list(grid, st.positions, st.ids)
     st.permute(perm)
     sp = SchemeParams(k, 1000.0, 20.0, gravity=(0.0, 0.0, 0.0))

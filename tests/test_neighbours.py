@@ -11,15 +11,16 @@ from shipsph.neighbours import CellGrid, brute_force_pairs, build_cell_list, cou
 DX = 0.1
 
 
+@pytest.mark.parametrize("reach", [1, 2, 3])
 @pytest.mark.parametrize("dim", [2, 3])
-def test_cell_list_equals_brute_force(dim):
+def test_cell_list_equals_brute_force(dim, reach):
     rng = np.random.default_rng(1)
     n = 900 if dim == 3 else 500
     pos = rng.uniform(0, 1.0, (3, n))
     if dim == 2:
         pos[1] = 0.0
     radius = 0.13
-    grid = CellGrid.covering([0, 0, 0], [1, 1 if dim == 3 else 0, 1], radius * 1.1, dim)
+    grid = CellGrid.covering([0, 0, 0], [1, 1 if dim == 3 else 0, 1], radius * 1.1, dim, reach=reach)
     gid = rng.permutation(n).astype(np.int64)
     perm, cells = build_cell_list(grid, pos, gid)
     sorted_pos = pos[:, perm]

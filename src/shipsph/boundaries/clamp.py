@@ -19,18 +19,18 @@ from shipsph.backend import parallel, prange
 
 @parallel
 def _clamp(n, data, cell, shape, wpos, wn, wvel, area, wstart, dim, r2max, d_min, d_back, events):
-    nx, ny, nz = shape[0], shape[1], shape[2]
+    nx, ny, nz, reach = shape[0], shape[1], shape[2], shape[3]
     for i in prange(n):
         c = cell[i]
         ix = c % nx
         t = c // nx
         iy = t % ny
         iz = t // ny
-        x0 = max(ix - 1, 0)
-        x1 = min(ix + 1, nx - 1)
+        x0 = max(ix - reach, 0)
+        x1 = min(ix + reach, nx - 1)
         hit = 0
-        for jz in range(max(iz - 1, 0), min(iz + 2, nz)):
-            for jy in range(max(iy - 1, 0), min(iy + 2, ny)):
+        for jz in range(max(iz - reach, 0), min(iz + reach + 1, nz)):
+            for jy in range(max(iy - reach, 0), min(iy + reach + 1, ny)):
                 row = nx * (jy + ny * jz)
                 for k in range(wstart[row + x0], wstart[row + x1 + 1]):
                     rx = wpos[0, k] - data[0, i]
@@ -70,7 +70,7 @@ def clamp_to_walls(data, cell, grid, walls, d_min: float, d_back: float, n=None)
     if walls.n == 0 or n == 0:
         return 0
     events = np.zeros(n, dtype=np.int8)
-    r = grid.cell  # search radius: one cell (>= R)
+    r = grid.search_radius
     _clamp(n, data, cell, grid.shape_array, walls.pos, walls.normal, walls.vel, walls.area,
            walls.cells.start, walls.dim, r * r, d_min, d_back, events)
     return int(events.sum())
@@ -84,5 +84,5 @@ def count_inside_walls(data, cell, grid, walls, d_back: float, n=None) -> int:
     probe = np.array(data[:, :n], copy=True)
     events = np.zeros(n, dtype=np.int8)
     _clamp(n, probe, cell, grid.shape_array, walls.pos, walls.normal, walls.vel, walls.area,
-           walls.cells.start, walls.dim, grid.cell**2, 0.0, d_back, events)
+           walls.cells.start, walls.dim, grid.search_radius**2, 0.0, d_back, events)
     return int(events.sum())

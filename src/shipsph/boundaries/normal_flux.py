@@ -108,7 +108,7 @@ def _wall_terms(
     inv_h2, kc, r2max, c0 = prm[INV_H2], prm[KC], prm[R2], prm[C0]
     dim = int(prm[DIM])
     gxx, gyy, gzz = prm[GX], prm[GY], prm[GZ]
-    nx, ny, nz = shape[0], shape[1], shape[2]
+    nx, ny, nz, reach = shape[0], shape[1], shape[2], shape[3]
     for i in prange(n):
         xi, yi, zi = data[0, i], data[1, i], data[2, i]
         ui, vi, wi, rhoi = data[3, i], data[4, i], data[5, i], data[6, i]
@@ -118,13 +118,13 @@ def _wall_terms(
         t = c // nx
         iy = t % ny
         iz = t // ny
-        x0 = max(ix - 1, 0)
-        x1 = min(ix + 1, nx - 1)
+        x0 = max(ix - reach, 0)
+        x1 = min(ix + reach, nx - 1)
         divw = 0.0
         px = py = pz = 0.0
         gam = 0.0
-        for jz in range(max(iz - 1, 0), min(iz + 2, nz)):
-            for jy in range(max(iy - 1, 0), min(iy + 2, ny)):
+        for jz in range(max(iz - reach, 0), min(iz + reach + 1, nz)):
+            for jy in range(max(iy - reach, 0), min(iy + reach + 1, ny)):
                 row = nx * (jy + ny * jz)
                 for k in range(wstart[row + x0], wstart[row + x1 + 1]):
                     rx = wpos[0, k] - xi

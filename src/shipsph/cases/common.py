@@ -43,7 +43,7 @@ def build_model(cfg: Config, *, dim: int, dx: float, fluid: Fluid, tank_mesh, do
     vel = 0.0 if fluid.velocities is None else fluid.velocities
     store.add(pos, vel, rho, rho * dx**dim)
     walls = walls_from_mesh(tank_mesh, 0.5 * dx, fluid_inside=True) if tank_mesh is not None else None
-    grid = CellGrid.covering(domain_lo, domain_hi, kernel.radius * (1.0 + nc.skin), dim)
+    grid = CellGrid.covering(domain_lo, domain_hi, kernel.radius * (1.0 + nc.skin), dim, reach=2)
     su = cfg.startup
     options = ModelOptions(dx=dx, cfl=nc.cfl, skin=nc.skin, clamp=nc.clamp, clamp_distance=nc.clamp_distance,
                            ramp_time=su.ramp_time, damping_time=su.damping_time, damping_rate=su.damping_rate)

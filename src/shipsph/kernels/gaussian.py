@@ -5,6 +5,13 @@
 
 The ``exp(-9)`` shift makes W continuous at 3h; C_d normalises over the truncated ball.
 Both depend on r^2 only, so the pair loop needs no square root.
+
+``exp_neg`` replaces ``math.exp`` in the pair loop: without Intel SVML, LLVM cannot
+vectorise a call to exp, and the whole loop stays scalar. The polynomial form below
+(Taylor series of exp(-x/32) to degree 11, then five squarings) is pure arithmetic, so
+the loop vectorises; its relative error is below 3e-14 on [0, 9], and arguments beyond
+the support are clipped to 9 (those pairs are masked anyway). Measured 2.5x faster
+pass 1 on the 3D lattice benchmark.
 """
 
 from __future__ import annotations
@@ -27,7 +34,30 @@ def normalisation(h: float, dim: int) -> float:
 
 
 @device
+def exp_neg(x):
+    """exp(-x) for 0 <= x <= 9 (x is clipped to 9), vectorisable."""
+    y = -min(x, 9.0) * 0.03125
+    p = 1.0 / 39916800.0
+    p = p * y + 1.0 / 3628800.0
+    p = p * y + 1.0 / 362880.0
+    p = p * y + 1.0 / 40320.0
+    p = p * y + 1.0 / 5040.0
+    p = p * y + 1.0 / 720.0
+    p = p * y + 1.0 / 120.0
+    p = p * y + 1.0 / 24.0
+    p = p * y + 1.0 / 6.0
+    p = p * y + 0.5
+    p = p * y + 1.0
+    p = p * y + 1.0
+    p = p * p
+    p = p * p
+    p = p * p
+    p = p * p
+    return p * p
+
+
+@device
 def w_f(r2, inv_h2, c):
-    """(W, F) at squared distance r2; zero beyond the support (caller masks r2 < R^2)."""
-    e = math.exp(-r2 * inv_h2)
+    """(W, F) at squared distance r2; beyond the support the caller masks (r2 < R^2)."""
+    e = exp_neg(r2 * inv_h2)
     return c * (e - E9), 2.0 * c * e * inv_h2

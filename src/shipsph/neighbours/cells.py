@@ -1,9 +1,12 @@
 """Cell grid and cell lists.
 
 The grid is aligned to a global origin and has cubic cells of side
-``R (1 + skin)``, so that one cell list built at the start of a time step stays valid for
-all four RK stages as long as no particle moves more than ``skin R / 2`` during the step
-(the model checks this and retries the step with a smaller dt otherwise).
+``R (1 + skin) / reach``; a particle scans ``reach`` cells on each side. One cell list
+built at the start of a time step thus stays valid for all four RK stages as long as no
+particle moves more than ``skin R / 2`` during the step (the model checks this and
+retries the step with a smaller dt otherwise). ``reach = 2`` (half-size cells, 5 x 5
+strips of 5 cells) scans a (3 R)^3 box with a 20 % skin instead of (3.6 R)^3 with
+``reach = 1``: 1.7x fewer candidate pairs.
 
 Particles are sorted by (cell, global id): the summation order of every gather loop is
 then a function of the global state only, identical on 1 or N ranks and thread counts.
@@ -20,7 +23,8 @@ import numpy as np
 
 @dataclass(frozen=True)
 class CellGrid:
-    """A global grid: ``origin`` (3,) [m], cubic ``cell`` size [m], ``shape`` (nx, ny, nz).
+    """A global grid: ``origin`` (3,) [m], cubic ``cell`` size [m], ``shape`` (nx, ny, nz),
+    and the number of cells ``reach`` scanned on each side of a particle's cell.
 
     In 2D (x-z plane) ny = 1.
     """
@@ -28,10 +32,19 @@ class CellGrid:
     origin: tuple
     cell: float
     shape: tuple
+    reach: int = 1
+
+    @property
+    def search_radius(self) -> float:
+        """The largest interaction radius the grid serves."""
+        return self.cell * self.reach
 
     @classmethod
-    def covering(cls, lo, hi, cell: float, dim: int, margin_cells: int = 1) -> "CellGrid":
-        """The grid covering the box [lo, hi] plus ``margin_cells`` on every side."""
+    def covering(cls, lo, hi, radius: float, dim: int, reach: int = 1, margin_cells: int = 1) -> "CellGrid":
+        """The grid serving interaction radius ``radius`` over the box [lo, hi] (plus a
+        margin of ``margin_cells`` search radii on every side)."""
+        cell = radius / reach
+        margin_cells = margin_cells * reach
         lo = np.asarray(lo, dtype=float)
         hi = np.asarray(hi, dtype=float)
         origin = lo - margin_cells * cell
@@ -40,7 +53,7 @@ class CellGrid:
         if dim == 2:
             origin[1] = -0.5 * cell
             n[1] = 1
-        return cls(tuple(float(v) for v in origin), float(cell), tuple(int(v) for v in n))
+        return cls(tuple(float(v) for v in origin), float(cell), tuple(int(v) for v in n), int(reach))
 
     @property
     def n_cells(self) -> int:
@@ -49,7 +62,8 @@ class CellGrid:
 
     @property
     def shape_array(self) -> np.ndarray:
-        return np.asarray(self.shape, dtype=np.int64)
+        """(nx, ny, nz, reach) as int64, the form compiled loops receive."""
+        return np.asarray((*self.shape, self.reach), dtype=np.int64)
 
     def cell_coords(self, pos: np.ndarray) -> np.ndarray:
         """Integer cell coordinates (3, n), clamped to the grid."""

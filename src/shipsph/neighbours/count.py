@@ -9,18 +9,18 @@ from shipsph.backend import parallel, prange
 
 @parallel
 def _count(n, pos, cell, start, shape, r2max, out):
-    nx, ny, nz = shape[0], shape[1], shape[2]
+    nx, ny, nz, reach = shape[0], shape[1], shape[2], shape[3]
     for i in prange(n):
         c = cell[i]
         ix = c % nx
         t = c // nx
         iy = t % ny
         iz = t // ny
-        x0 = max(ix - 1, 0)
-        x1 = min(ix + 1, nx - 1)
+        x0 = max(ix - reach, 0)
+        x1 = min(ix + reach, nx - 1)
         k = 0
-        for jz in range(max(iz - 1, 0), min(iz + 2, nz)):
-            for jy in range(max(iy - 1, 0), min(iy + 2, ny)):
+        for jz in range(max(iz - reach, 0), min(iz + reach + 1, nz)):
+            for jy in range(max(iy - reach, 0), min(iy + reach + 1, ny)):
                 row = nx * (jy + ny * jz)
                 for j in range(start[row + x0], start[row + x1 + 1]):
                     dx = pos[0, j] - pos[0, i]
@@ -35,10 +35,10 @@ def _count(n, pos, cell, start, shape, r2max, out):
 def count_neighbours(pos: np.ndarray, cells, radius: float) -> np.ndarray:
     """Number of j != i with |r_i - r_j| < radius, for points sorted as in ``cells``.
 
-    radius must not exceed the cell size of ``cells.grid``.
+    radius must not exceed ``cells.grid.search_radius``.
     """
-    if radius > cells.grid.cell * (1 + 1e-12):
-        raise ValueError("radius larger than the cell size")
+    if radius > cells.grid.search_radius * (1 + 1e-12):
+        raise ValueError("radius larger than the grid's search radius")
     n = pos.shape[1]
     out = np.zeros(n, dtype=np.int64)
     _count(n, np.ascontiguousarray(pos), cells.cell, cells.start, cells.grid.shape_array, radius * radius, out)
