@@ -44,8 +44,8 @@ def _clamp(n, data, cell, shape, wpos, wn, wvel, area, wstart, dim, r2max, d_min
                     if d >= d_min or d < -d_back:
                         continue
                     tx, ty, tz = rx - d * nkx, ry - d * nky, rz - d * nkz
-                    reach = area[k] if dim == 2 else math.sqrt(area[k])
-                    if tx * tx + ty * ty + tz * tz >= reach * reach:
+                    foot = area[k] if dim == 2 else math.sqrt(area[k])
+                    if tx * tx + ty * ty + tz * tz >= foot * foot:
                         continue
                     shift = d_min - d
                     data[0, i] -= shift * nkx
