@@ -21,10 +21,11 @@ MARTIN_MOYCE_A = 0.05715  # 2.25 in [m]
 
 @dataclass(frozen=True)
 class DamBreakGeometry:
-    a: float = spec(MARTIN_MOYCE_A, "column width a (height 2a)", "m", gt=0.0)
+    a: float = spec(MARTIN_MOYCE_A, "column width a", "m", gt=0.0)
+    column_height: float = spec(2.0, "column height (2: Martin & Moyce n^2 = 2; 0.5: Lobovsky 2014)", "a", gt=0.0)
     tank_length: float = spec(6.0, "tank length", "a", gt=1.0)
     tank_width: float = spec(1.0, "tank and column width (3D only)", "a", gt=0.0)
-    wall_height: float = spec(3.0, "wall height", "a", gt=2.0)
+    wall_height: float = spec(3.0, "wall height", "a", gt=0.0)
     a_over_dx: int = spec(20, "resolution a/dx", ge=4)
 
 
@@ -39,10 +40,13 @@ def _build(cfg: Config, dim: int) -> Simulation:
     width = g.tank_width * a if dim == 3 else 0.0
     if dim == 3 and width < 2 * dx:
         raise ConfigError(f"geometry.tank_width = {g.tank_width} a is narrower than two particle spacings.")
-    pos = lattice_box([0, 0, 0], [a, width, 2 * a], dx, dim)
+    height = g.column_height * a
+    if height > g.wall_height * a:
+        raise ConfigError(f"geometry.column_height = {g.column_height} a exceeds geometry.wall_height = {g.wall_height} a.")
+    pos = lattice_box([0, 0, 0], [a, width, height], dx, dim)
     L, Hw = g.tank_length * a, g.wall_height * a
     mesh = rectangle_tank(L, Hw) if dim == 2 else box_tank(L, width, Hw, 0.5 * dx)
-    model = build_model(cfg, dim=dim, dx=dx, fluid=Fluid(pos, 2 * a), tank_mesh=mesh,
+    model = build_model(cfg, dim=dim, dx=dx, fluid=Fluid(pos, height), tank_mesh=mesh,
                         domain_lo=[0, 0, 0], domain_hi=[L, width, Hw], u_ref=math.sqrt(G * a))
     return Simulation(model, cfg, {"front_x": front_probe(model.kernel.radius)})
 
