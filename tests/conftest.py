@@ -20,7 +20,7 @@ def read_csv(path: Path):
     return header, data
 
 
-@pytest.fixture
+@pytest.fixture(scope="session")
 def validation_data() -> Path:
     if not VALIDATION_DATA.is_dir():
         pytest.fail(f"validation data folder not found at {VALIDATION_DATA} (shared/ must sit beside the checkout)")

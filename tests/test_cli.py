@@ -58,3 +58,13 @@ def test_blow_up_is_caught_with_a_clear_message(tmp_path):
                   "--set", "run.t_end=1.0", "--out", str(tmp_path / "bad"))
     assert res.returncode == 3, res.stderr
     assert "numerics.cfl" in res.stderr and "Traceback" not in res.stderr
+
+
+def test_readme_key_reference_is_generated_from_the_dataclasses():
+    from pathlib import Path
+
+    from shipsph.cli.keys import keys_markdown
+
+    text = (Path(__file__).resolve().parents[1] / "README.md").read_text()
+    block = text.split("<!-- keys:begin -->\n", 1)[1].split("<!-- keys:end -->", 1)[0]
+    assert block.strip() == keys_markdown().strip()

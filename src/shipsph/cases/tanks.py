@@ -3,13 +3,13 @@
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
 import numpy as np
 
 from shipsph.cases.common import G, Fluid, build_model, hydrostatic_error, time_unit
 from shipsph.config import Config, ConfigError, NumericsConfig, RunConfig, spec
-from shipsph.diagnostics import column_top
+from shipsph.diagnostics import centre_of_mass, column_top
 from shipsph.geometry import box_tank, lattice_box, rectangle_tank
 from shipsph.simulation import Simulation
 
@@ -90,7 +90,10 @@ def build_standingwave2d(cfg: Config) -> Simulation:
     mesh = rectangle_tank(g.length, 2.0 * g.depth)
     model = build_model(cfg, dim=2, dx=dx, fluid=Fluid(pos, g.depth, vel), tank_mesh=mesh,
                         domain_lo=[0, 0, 0], domain_hi=[g.length, 0, 2.0 * g.depth], u_ref=math.sqrt(G * g.depth))
-    probes = {"eta_left": lambda m: column_top(m.store, 0.0, dx, dx) - g.depth}
+    probes = {
+        "eta_left": lambda m: column_top(m.store, 0.0, dx, dx) - g.depth,
+        "x_cm": lambda m: float(centre_of_mass(m.store)[0]),  # oscillates with the mode's period
+    }
     return Simulation(model, cfg, probes)
 
 

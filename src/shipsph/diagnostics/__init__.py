@@ -1,6 +1,6 @@
 """Read-only diagnostics of a model state."""
 
 from shipsph.diagnostics.conservation import summary
-from shipsph.diagnostics.probes import column_top, surge_front
+from shipsph.diagnostics.probes import centre_of_mass, column_top, pressure_at, surge_front
 
-__all__ = ["summary", "surge_front", "column_top"]
+__all__ = ["summary", "surge_front", "column_top", "pressure_at", "centre_of_mass"]

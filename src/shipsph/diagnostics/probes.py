@@ -24,3 +24,21 @@ def column_top(store, x_lo: float, x_hi: float, dx: float) -> float:
     x, z = store["x"], store["z"]
     sel = (x >= x_lo) & (x < x_hi)
     return float(z[sel].max() + 0.5 * dx) if sel.any() else float("nan")
+
+
+def pressure_at(store, kernel, c0: float, rho0: float, point) -> float:
+    """Shepard interpolation of p = c0^2 (rho - rho0) at ``point`` [Pa]:
+    sum_j p_j W_j V_j / sum_j W_j V_j over the particles within the support (NaN if none)."""
+    d = store.positions - np.asarray(point, dtype=float)[:, None]
+    r = np.sqrt(np.einsum("kn,kn->n", d, d))
+    near = r < kernel.radius
+    if not near.any():
+        return float("nan")
+    rho = store["rho"][near]
+    wv = kernel.w(r[near]) * store["m"][near] / rho
+    return float(np.dot(wv, c0 * c0 * (rho - rho0)) / wv.sum())
+
+
+def centre_of_mass(store) -> np.ndarray:
+    m = store["m"]
+    return store.positions @ m / m.sum()

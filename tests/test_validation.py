@@ -1,0 +1,99 @@
+"""Physical validation of the core solver at CI size (METHOD.md 9.1-9.3).
+
+Each test runs a built-in case and evaluates it with the functions of
+validation/metrics.py, which also produce the long-run reports in validation/README.md.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from shipsph import cases
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "validation"))
+from metrics import dam_break_front_errors, hydrostatic_metrics, standing_wave_metrics  # noqa: E402
+
+
+def run_case(name, overrides):
+    sim = cases.build(name, list(overrides) + ["run.progress=false"])
+    return sim, sim.run()
+
+
+@pytest.fixture(scope="module")
+def hydrostatic20():
+    sim, res = run_case("hydrostatic2d", ["geometry.depth_over_dx=20"])
+    return hydrostatic_metrics(res.rows, depth=1.0, dx=1.0 / 20)
+
+
+def test_hydrostatic_tank_2d_pressure_surface_and_walls(hydrostatic20):
+    m = hydrostatic20
+    assert m["p_err_rms_end"] < 0.01
+    assert m["p_err_max_end"] < 0.05
+    assert m["penetrations_max"] == 0
+    assert m["surface_offset_over_dx_max"] < 0.25
+
+
+@pytest.mark.xfail(strict=True, reason="measured max|u| = 0.0103 sqrt(gH) at t = 3-4 sqrt(H/g) (start-up "
+                   "acoustic transient, below 0.01 from t = 4.1 sqrt(H/g)); see validation/README.md")
+def test_hydrostatic_tank_2d_settles_below_one_percent_of_sqrt_gh(hydrostatic20):
+    assert hydrostatic20["max_u_after_3T"] < 0.01
+
+
+def test_hydrostatic_tank_2d_seed_walls_drift(hydrostatic20):
+    """The seed's walls as written (no gamma) never settle (METHOD.md 2.3): at least 5x the
+    residual velocity of the gamma-renormalised walls."""
+    _, res = run_case("hydrostatic2d", ["geometry.depth_over_dx=20", "numerics.gamma=false"])
+    seed = hydrostatic_metrics(res.rows, depth=1.0, dx=1.0 / 20)
+    assert seed["max_u_after_3T"] > 5 * hydrostatic20["max_u_after_3T"]
+    assert seed["p_err_max_end"] > 0.05
+
+
+@pytest.fixture(scope="module")
+def front_errors(validation_data):
+    out = {}
+    for res_ in (20, 40):
+        sim, res = run_case("dambreak2d", [f"geometry.a_over_dx={res_}"])
+        out[res_] = dam_break_front_errors(res.rows, sim.config.geometry.a, validation_data)
+    return out
+
+
+def test_dam_break_2d_front_against_martin_moyce(front_errors):
+    """Front within 10 % of Martin & Moyce (a = 2.25 in) for 1 <= T <= 3 at a/dx = 20."""
+    assert front_errors[20]["max_abs_rel_error"] < 0.10
+
+
+@pytest.mark.xfail(strict=True, reason="measured: the free-slip front runs further ahead of the experiment "
+                   "when refined (max error 8.9 % at a/dx = 20, 14.1 % at 40, see validation/README.md)")
+def test_dam_break_2d_front_closer_when_refined(front_errors):
+    assert front_errors[40]["max_abs_rel_error"] < front_errors[20]["max_abs_rel_error"]
+
+
+def test_dam_break_2d_no_wall_penetration(front_errors):
+    assert front_errors[20]["penetrations_max"] == 0
+    assert front_errors[40]["penetrations_max"] == 0
+
+
+def test_standing_wave_period_within_two_percent_of_linear_theory():
+    sim, res = run_case("standingwave2d", ["geometry.length_over_dx=40"])
+    g = sim.config.geometry
+    nu = sim.config.numerics.alpha * sim.model.kernel.h_ref * sim.model.scheme.c0 / 8
+    m = standing_wave_metrics(res.rows, g.length, g.depth, nu)
+    assert m["n_periods"] >= 3
+    assert abs(m["period_rel_error"]) < 0.02
+    # the decay is reported (validation/README.md); it must at least be a decay
+    assert m["energy_decay_rate_sph"] > 0
+
+
+def test_dam_break_3d_smoke():
+    sim, res = run_case("dambreak3d", ["geometry.a_over_dx=6", "run.max_steps=40"])
+    rows = res.rows
+    assert rows[-1]["n_particles"] == rows[0]["n_particles"]
+    assert rows[-1]["mass"] == pytest.approx(rows[0]["mass"], rel=1e-14)
+    assert rows[-1]["inside_walls"] == 0
+    assert rows[-1]["front_x"] > rows[0]["front_x"]
+    assert np.all(np.isfinite(sim.model.store.state))
