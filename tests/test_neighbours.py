@@ -52,3 +52,25 @@ def test_neighbour_counts_at_h_over_dx_133(dim, lattice_count, nominal):
         probes[1] = 0.0
     counts = [np.sum(np.sum((lat - p[:, None]) ** 2, axis=0) < k.radius**2) for p in probes.T]
     assert np.mean(counts) == pytest.approx(nominal, rel=0.01)
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+def test_verlet_list_equals_brute_force(dim):
+    from shipsph.neighbours import build_neighbour_list
+
+    rng = np.random.default_rng(7)
+    n = 700
+    pos = rng.uniform(0, 1.0, (3, n))
+    if dim == 2:
+        pos[1] = 0.0
+    radius = 0.15
+    grid = CellGrid.covering([0, 0, 0], [1, 1 if dim == 3 else 0, 1], radius, dim, reach=2)
+    perm, cells = build_cell_list(grid, pos, np.arange(n, dtype=np.int64))
+    sp = pos[:, perm]
+    nl = build_neighbour_list(sp, cells, radius)
+    i, j = brute_force_pairs(sp, radius)
+    want = {a: sorted(j[i == a].tolist()) for a in range(n)}
+    for a in range(n):
+        got = nl.index[nl.start[a]:nl.end[a]].tolist()
+        assert got == sorted(got)  # the sorted (cell, id) order is kept
+        assert got == want[a]
