@@ -97,3 +97,17 @@ def test_dam_break_3d_smoke():
     assert rows[-1]["inside_walls"] == 0
     assert rows[-1]["front_x"] > rows[0]["front_x"]
     assert np.all(np.isfinite(sim.model.store.state))
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(strict=True, reason="measured at H/dx = 15 (validation/README.md): max|u| = 0.019 sqrt(gH) "
+                   "after 3 sqrt(H/g), pressure RMS error 1.25 %; max error 3.8 %, no penetration and the surface "
+                   "within 0.09 dx do meet the criteria")
+def test_hydrostatic_tank_3d():
+    _, res = run_case("hydrostatic3d", ["geometry.depth_over_dx=15"])
+    m = hydrostatic_metrics(res.rows, depth=1.0, dx=1.0 / 15)
+    assert m["penetrations_max"] == 0
+    assert m["surface_offset_over_dx_max"] < 0.25
+    assert m["p_err_max_end"] < 0.05
+    assert m["p_err_rms_end"] < 0.01
+    assert m["max_u_after_3T"] < 0.01
