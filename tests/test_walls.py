@@ -96,3 +96,24 @@ def test_wall_terms_balance_hydrostatic_pressure_in_the_continuum_limit():
     drho[:] = 0
     add_wall_terms(data, p, cells, prm, walls, GammaTable(k), WallOptions(visibility=DX), drho, gradp, gamma)
     assert drho[0] > 0
+
+
+@pytest.mark.parametrize("gamma,expected", [(False, (-0.83, 0.31, 0.11, 0.002)), (True, (-0.76, 0.38, 0.12, 0.002))])
+def test_initial_near_wall_accelerations_match_the_method_prototype(gamma, expected):
+    """METHOD.md 9.0: H/dx = 20 of hydrostatic water over a flat wall, lattice rows at dx/2,
+    3dx/2, ...: initial vertical accelerations of rows 1-4 (in g), with and without gamma;
+    gamma of row 1 = 0.703."""
+    from shipsph import cases
+
+    sim = cases.build("hydrostatic2d", [f"numerics.gamma={'true' if gamma else 'false'}"])
+    m = sim.model
+    m.prepare()
+    k = np.empty_like(m.state)
+    m.rates(0.0, m.state, k)
+    x, z, dx = m.store["x"], m.store["z"], 0.05
+    mid = np.abs(x - 1.0) < 0.3  # away from the side walls
+    for row, want in enumerate(expected):
+        sel = mid & (np.abs(z - (row + 0.5) * dx) < 1e-9)
+        assert np.mean(k[5][sel]) / 9.81 == pytest.approx(want, abs=0.006)
+    if gamma:
+        assert np.mean(m.gamma[: m.store.n][mid & (np.abs(z - 0.5 * dx) < 1e-9)]) == pytest.approx(0.703, abs=0.002)
