@@ -2,7 +2,7 @@
 
     python validation/plot_lobovsky.py   (after run_validation.py lobovsky2d-40)
 
-Writes results/lobovsky2d-40_pressure.png and prints, per sensor, the impact time (first
+Writes figures/lobovsky2d-40_pressure.png and prints, per sensor, the impact time (first
 p > 0.2 rho g H), the peak and the mean pressure over 3 <= t sqrt(g/H) <= 6, SPH vs experiment.
 """
 
@@ -53,7 +53,7 @@ def main():
     axes[-1].set_xlabel("t sqrt(g/H)")
     axes[-1].set_xlim(0, 8)
     fig.tight_layout()
-    fig.savefig(HERE / "results" / "lobovsky2d-40_pressure.png", dpi=110)
+    fig.savefig(HERE / "figures" / "lobovsky2d-40_pressure.png", dpi=110)
     print(json.dumps(report, indent=1))
 
 
