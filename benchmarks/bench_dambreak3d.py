@@ -86,7 +86,8 @@ def main() -> None:
             "component_wall_s": {k: v[0] for k, v in timing.items()},
         }
     r1, r2 = results["threads"][1], results["threads"][2]
-    results["cpu_time_speedup_1_to_2"] = 2 * r1["step_cpu_s"] / r2["step_cpu_s"] if False else r1["step_cpu_s"] / (r2["step_cpu_s"] / 2)
+    # CPU-time speed-up: CPU seconds per step on 1 thread over CPU seconds per thread on 2
+    results["cpu_time_speedup_1_to_2"] = r1["step_cpu_s"] / (r2["step_cpu_s"] / 2)
     results["wall_speedup_1_to_2"] = r1["step_wall_s"] / r2["step_wall_s"]
     print(json.dumps(results, indent=1))
     if args.out:

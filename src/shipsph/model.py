@@ -15,7 +15,7 @@ wall terms (boundary integrals, gamma), and the final combination.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -178,9 +178,7 @@ class Model:
     def refresh_derived(self) -> None:
         """Recompute p, V, gamma, lambda_min for the current state (for output)."""
         self.prepare()
-        k = np.empty_like(self.state)
-        self.rates(self.time, self.state, k)
-        self.last_rates = k
+        self.rates(self.time, self.state, np.empty_like(self.state))
 
     def inside_walls(self) -> int:
         if self.walls.n == 0:

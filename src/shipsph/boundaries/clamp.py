@@ -14,23 +14,18 @@ import math
 
 import numpy as np
 
+from shipsph.neighbours.window import cell_window
 from shipsph.backend import parallel, prange
 
 
 @parallel
 def _clamp(n, data, cell, shape, wpos, wn, wvel, area, wstart, dim, r2max, d_min, d_back, events):
-    nx, ny, nz, reach = shape[0], shape[1], shape[2], shape[3]
+    nx, ny = shape[0], shape[1]
     for i in prange(n):
-        c = cell[i]
-        ix = c % nx
-        t = c // nx
-        iy = t % ny
-        iz = t // ny
-        x0 = max(ix - reach, 0)
-        x1 = min(ix + reach, nx - 1)
+        x0, x1, y0, y1, z0, z1 = cell_window(cell[i], shape)
         hit = 0
-        for jz in range(max(iz - reach, 0), min(iz + reach + 1, nz)):
-            for jy in range(max(iy - reach, 0), min(iy + reach + 1, ny)):
+        for jz in range(z0, z1):
+            for jy in range(y0, y1):
                 row = nx * (jy + ny * jz)
                 for k in range(wstart[row + x0], wstart[row + x1 + 1]):
                     rx = wpos[0, k] - data[0, i]

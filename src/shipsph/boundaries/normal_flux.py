@@ -24,6 +24,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from shipsph.neighbours.window import cell_window
 from shipsph.backend import device, parallel, prange, serial
 from shipsph.kernels import Kernel, kernel_wf
 from shipsph.physics.params import C0, DIM, GX, GY, GZ, INV_H2, KC, KID, R2
@@ -108,23 +109,17 @@ def _wall_terms(
     inv_h2, kc, r2max, c0 = prm[INV_H2], prm[KC], prm[R2], prm[C0]
     dim = int(prm[DIM])
     gxx, gyy, gzz = prm[GX], prm[GY], prm[GZ]
-    nx, ny, nz, reach = shape[0], shape[1], shape[2], shape[3]
+    nx, ny = shape[0], shape[1]
     for i in prange(n):
         xi, yi, zi = data[0, i], data[1, i], data[2, i]
         ui, vi, wi, rhoi = data[3, i], data[4, i], data[5, i], data[6, i]
         pi_ = p[i]
-        c = cell[i]
-        ix = c % nx
-        t = c // nx
-        iy = t % ny
-        iz = t // ny
-        x0 = max(ix - reach, 0)
-        x1 = min(ix + reach, nx - 1)
+        x0, x1, y0, y1, z0, z1 = cell_window(cell[i], shape)
         divw = 0.0
         px = py = pz = 0.0
         gam = 0.0
-        for jz in range(max(iz - reach, 0), min(iz + reach + 1, nz)):
-            for jy in range(max(iy - reach, 0), min(iy + reach + 1, ny)):
+        for jz in range(z0, z1):
+            for jy in range(y0, y1):
                 row = nx * (jy + ny * jz)
                 for k in range(wstart[row + x0], wstart[row + x1 + 1]):
                     rx = wpos[0, k] - xi

@@ -4,23 +4,18 @@ from __future__ import annotations
 
 import numpy as np
 
+from shipsph.neighbours.window import cell_window
 from shipsph.backend import parallel, prange
 
 
 @parallel
 def _count(n, pos, cell, start, shape, r2max, out):
-    nx, ny, nz, reach = shape[0], shape[1], shape[2], shape[3]
+    nx, ny = shape[0], shape[1]
     for i in prange(n):
-        c = cell[i]
-        ix = c % nx
-        t = c // nx
-        iy = t % ny
-        iz = t // ny
-        x0 = max(ix - reach, 0)
-        x1 = min(ix + reach, nx - 1)
+        x0, x1, y0, y1, z0, z1 = cell_window(cell[i], shape)
         k = 0
-        for jz in range(max(iz - reach, 0), min(iz + reach + 1, nz)):
-            for jy in range(max(iy - reach, 0), min(iy + reach + 1, ny)):
+        for jz in range(z0, z1):
+            for jy in range(y0, y1):
                 row = nx * (jy + ny * jz)
                 for j in range(start[row + x0], start[row + x1 + 1]):
                     dx = pos[0, j] - pos[0, i]

@@ -9,7 +9,7 @@ four RK stages while no particle moves more than skin R / 2.
 
 Memory: 4 bytes per listed pair; with h/dx = 1.33 and a 20 % skin, ~460 pairs (1.8 kB)
 per 3D particle. The passes then evaluate ~460 candidates instead of the ~1700 of the
-(3 R)^3 cell box, which is what lets them reach the throughput target.
+(3 R)^3 cell box (2.9x faster passes measured; the list build is the open cost, see benchmarks/README.md).
 """
 
 from __future__ import annotations
@@ -18,24 +18,19 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from shipsph.neighbours.window import cell_window
 from shipsph.backend import parallel, prange
 
 
 @parallel
 def _count(n, pos, cell, start, shape, r2max, out):
-    nx, ny, nz, reach = shape[0], shape[1], shape[2], shape[3]
+    nx, ny = shape[0], shape[1]
     for i in prange(n):
         xi, yi, zi = pos[0, i], pos[1, i], pos[2, i]
-        c = cell[i]
-        ix = c % nx
-        t = c // nx
-        iy = t % ny
-        iz = t // ny
-        x0 = max(ix - reach, 0)
-        x1 = min(ix + reach, nx - 1)
+        x0, x1, y0, y1, z0, z1 = cell_window(cell[i], shape)
         k = 0
-        for jz in range(max(iz - reach, 0), min(iz + reach + 1, nz)):
-            for jy in range(max(iy - reach, 0), min(iy + reach + 1, ny)):
+        for jz in range(z0, z1):
+            for jy in range(y0, y1):
                 row = nx * (jy + ny * jz)
                 for j in range(np.uint64(start[row + x0]), np.uint64(start[row + x1 + 1])):
                     dx = pos[0, j] - xi
@@ -51,20 +46,14 @@ def _fill(n, pos, cell, start, shape, r2max, offsets, index):
     # Branch-free compaction: every candidate is written at slot k and k advances only for
     # accepted ones. Each list owns one spare slot after its end, so the last rejected
     # write never touches the next particle's list (which another thread may be filling).
-    nx, ny, nz, reach = shape[0], shape[1], shape[2], shape[3]
+    nx, ny = shape[0], shape[1]
     for i in prange(n):
         xi, yi, zi = pos[0, i], pos[1, i], pos[2, i]
-        c = cell[i]
-        ix = c % nx
-        t = c // nx
-        iy = t % ny
-        iz = t // ny
-        x0 = max(ix - reach, 0)
-        x1 = min(ix + reach, nx - 1)
+        x0, x1, y0, y1, z0, z1 = cell_window(cell[i], shape)
         k = offsets[i]
         ui = np.uint64(i)  # compare like with like: uint64 vs int64 would promote to float
-        for jz in range(max(iz - reach, 0), min(iz + reach + 1, nz)):
-            for jy in range(max(iy - reach, 0), min(iy + reach + 1, ny)):
+        for jz in range(z0, z1):
+            for jy in range(y0, y1):
                 row = nx * (jy + ny * jz)
                 for j in range(np.uint64(start[row + x0]), np.uint64(start[row + x1 + 1])):
                     dx = pos[0, j] - xi

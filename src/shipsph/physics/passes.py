@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from shipsph.neighbours.window import cell_window
 from shipsph.backend import parallel, prange
 from shipsph.kernels import kernel_wf
 from shipsph.physics.linalg import sym_inverse_guarded
@@ -43,20 +44,14 @@ def _gradients(n, data, vol, cell, start, shape, prm, grad, lmin):
     kid = int(prm[KID])
     inv_h2, kc, r2max = prm[INV_H2], prm[KC], prm[R2]
     dim = int(prm[DIM])
-    nx, ny, nz, reach = shape[0], shape[1], shape[2], shape[3]
+    nx, ny = shape[0], shape[1]
     for i in prange(n):
         xi, yi, zi, rhoi = data[0, i], data[1, i], data[2, i], data[6, i]
-        c = cell[i]
-        ix = c % nx
-        t = c // nx
-        iy = t % ny
-        iz = t // ny
-        x0 = max(ix - reach, 0)
-        x1 = min(ix + reach, nx - 1)
+        x0, x1, y0, y1, z0, z1 = cell_window(cell[i], shape)
         bxx = bxy = bxz = byy = byz = bzz = 0.0
         gx = gy = gz = 0.0
-        for jz in range(max(iz - reach, 0), min(iz + reach + 1, nz)):
-            for jy in range(max(iy - reach, 0), min(iy + reach + 1, ny)):
+        for jz in range(z0, z1):
+            for jy in range(y0, y1):
                 row = nx * (jy + ny * jz)
                 a = np.uint64(start[row + x0])
                 b = np.uint64(start[row + x1 + 1])
@@ -91,24 +86,18 @@ def _fluid_rates(n, data, vol, p, grad, cell, start, shape, prm, drho_out, gradp
     kid = int(prm[KID])
     inv_h2, kc, r2max = prm[INV_H2], prm[KC], prm[R2]
     dhc0, ahc0r0 = prm[DELTA_HC0], prm[ALPHA_HC0_RHO0]
-    nx, ny, nz, reach = shape[0], shape[1], shape[2], shape[3]
+    nx, ny = shape[0], shape[1]
     for i in prange(n):
         xi, yi, zi = data[0, i], data[1, i], data[2, i]
         ui, vi, wi, rhoi = data[3, i], data[4, i], data[5, i], data[6, i]
         pi_ = p[i]
         gix, giy, giz = grad[0, i], grad[1, i], grad[2, i]
-        c = cell[i]
-        ix = c % nx
-        t = c // nx
-        iy = t % ny
-        iz = t // ny
-        x0 = max(ix - reach, 0)
-        x1 = min(ix + reach, nx - 1)
+        x0, x1, y0, y1, z0, z1 = cell_window(cell[i], shape)
         div = dd = 0.0
         px = py = pz = 0.0
         vx = vy = vz = 0.0
-        for jz in range(max(iz - reach, 0), min(iz + reach + 1, nz)):
-            for jy in range(max(iy - reach, 0), min(iy + reach + 1, ny)):
+        for jz in range(z0, z1):
+            for jy in range(y0, y1):
                 row = nx * (jy + ny * jz)
                 a = np.uint64(start[row + x0])
                 b = np.uint64(start[row + x1 + 1])
@@ -186,19 +175,13 @@ def finish_rates(state, gradp, visc, drho, gamma, gravity, out) -> None:
 def _matrix(n, data, vol, cell, start, shape, prm, out):
     kid = int(prm[KID])
     inv_h2, kc, r2max = prm[INV_H2], prm[KC], prm[R2]
-    nx, ny, nz, reach = shape[0], shape[1], shape[2], shape[3]
+    nx, ny = shape[0], shape[1]
     for i in prange(n):
         xi, yi, zi = data[0, i], data[1, i], data[2, i]
-        c = cell[i]
-        ix = c % nx
-        t = c // nx
-        iy = t % ny
-        iz = t // ny
-        x0 = max(ix - reach, 0)
-        x1 = min(ix + reach, nx - 1)
+        x0, x1, y0, y1, z0, z1 = cell_window(cell[i], shape)
         bxx = bxy = bxz = byy = byz = bzz = 0.0
-        for jz in range(max(iz - reach, 0), min(iz + reach + 1, nz)):
-            for jy in range(max(iy - reach, 0), min(iy + reach + 1, ny)):
+        for jz in range(z0, z1):
+            for jy in range(y0, y1):
                 row = nx * (jy + ny * jz)
                 for j in range(np.uint64(start[row + x0]), np.uint64(start[row + x1 + 1])):
                     dx = data[0, j] - xi
