@@ -86,8 +86,12 @@ def _check(args) -> int:
     dt = time_step(m.kernel.h_ref, m.scheme.c0, cfg.numerics.cfl, m.scheme.alpha, m.scheme.dim, None)
     steps = math.ceil(cfg.run.t_end / dt)
     mem = m.store.data.nbytes + m.store.n * (8 * 16)
-    # measured on the 2-core development machine: ~0.4 M particle-evaluations/s (see benchmarks/)
-    rate = 0.4e6 if m.scheme.dim == 3 else 1.0e6
+    # particle-evaluations per second per thread measured on the 2-core development machine
+    # (benchmarks/README.md: 3D dam break 75 k/s on one thread; validation/README.md: 2D tanks
+    # ~1 M/s on one thread); wall-dominated small cases run slower
+    from shipsph.backend import get_threads
+
+    rate = (0.075e6 if m.scheme.dim == 3 else 1.0e6) * get_threads()
     est = steps * 4 * m.store.n / rate
     print(json.dumps({
         "case": cfg.case, "particles": m.store.n, "wall_elements": m.walls.n,
