@@ -85,7 +85,9 @@ def _check(args) -> int:
     m = sim.model
     dt = time_step(m.kernel.h_ref, m.scheme.c0, cfg.numerics.cfl, m.scheme.alpha, m.scheme.dim, None)
     steps = math.ceil(cfg.run.t_end / dt)
-    mem = m.store.data.nbytes + m.store.n * (8 * 16)
+    w = m.walls
+    # particle store + work arrays and RK4 buffers (424 B/particle measured in 3D) + wall elements
+    mem = m.store.n * 424 + sum(a.nbytes for a in (w.pos, w.normal, w.area, w.vel, w.corners, w.size))
     # particle-evaluations per second per thread measured on the 2-core development machine
     # (benchmarks/README.md: 3D dam break 75 k/s on one thread; validation/README.md: 2D tanks
     # ~1 M/s on one thread); wall-dominated small cases run slower
