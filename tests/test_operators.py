@@ -47,17 +47,23 @@ def _random_state(dim, seed=5):
     return st, cells, k, sp, prm
 
 
-@pytest.mark.parametrize("dim", [2, 3])
-def test_density_diffusion_sums_to_zero(dim):
-    """sum_i V_i D_i = 0 (the delta term only redistributes density)."""
-    st, cells, k, sp, prm = _random_state(dim)
-    st.velocities[...] = 0.0
+def _fluid_rates(st, cells, sp, prm):
+    """Both passes on the store's state: (vol, drho, gradp, visc)."""
     vol = st["m"] / st["rho"]
     p = sp.c0**2 * (st["rho"] - sp.rho0)
     grad, lmin = np.zeros((3, st.n)), np.zeros(st.n)
     compute_gradients(st.state, vol, cells, prm, grad, lmin)
     drho, gradp, visc = np.zeros(st.n), np.zeros((3, st.n)), np.zeros((3, st.n))
     compute_fluid_rates(st.state, vol, p, grad, cells, prm, drho, gradp, visc)
+    return vol, drho, gradp, visc
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+def test_density_diffusion_sums_to_zero(dim):
+    """sum_i V_i D_i = 0 (the delta term only redistributes density)."""
+    st, cells, k, sp, prm = _random_state(dim)
+    st.velocities[...] = 0.0
+    vol, drho, _, _ = _fluid_rates(st, cells, sp, prm)
     assert np.abs(drho).max() > 0
     assert abs(np.dot(vol, drho)) < 1e-12 * np.dot(vol, np.abs(drho))
 
@@ -65,12 +71,7 @@ def test_density_diffusion_sums_to_zero(dim):
 @pytest.mark.parametrize("dim", [2, 3])
 def test_fluid_forces_conserve_momentum(dim):
     st, cells, k, sp, prm = _random_state(dim)
-    vol = st["m"] / st["rho"]
-    p = sp.c0**2 * (st["rho"] - sp.rho0)
-    grad, lmin = np.zeros((3, st.n)), np.zeros(st.n)
-    compute_gradients(st.state, vol, cells, prm, grad, lmin)
-    drho, gradp, visc = np.zeros(st.n), np.zeros((3, st.n)), np.zeros((3, st.n))
-    compute_fluid_rates(st.state, vol, p, grad, cells, prm, drho, gradp, visc)
+    _, _, gradp, visc = _fluid_rates(st, cells, sp, prm)
     m, rho = st["m"], st["rho"]
     f_p = -m * gradp / rho
     f_v = m * visc

@@ -40,7 +40,7 @@ from shipsph.physics.params import (
 
 
 @parallel
-def _gradients(n, data, vol, cell, start, shape, prm, grad, lmin):
+def _gradients(n, data, vol, cell, start, shape, prm, grad, lmin, bmat):
     kid = int(prm[KID])
     inv_h2, kc, r2max = prm[INV_H2], prm[KC], prm[R2]
     dim = int(prm[DIM])
@@ -79,6 +79,9 @@ def _gradients(n, data, vol, cell, start, shape, prm, grad, lmin):
         grad[1, i] = lxy * gx + lyy * gy + lyz * gz
         grad[2, i] = lxz * gx + lyz * gy + lzz * gz
         lmin[i] = lm
+        if bmat.shape[1] > 0:  # the raw B for diagnostics (free surface, tests)
+            bmat[0, i], bmat[1, i], bmat[2, i] = bxx, bxy, bxz
+            bmat[3, i], bmat[4, i], bmat[5, i] = byy, byz, bzz
 
 
 @parallel
@@ -137,14 +140,19 @@ def _fluid_rates(n, data, vol, p, grad, cell, start, shape, prm, drho_out, gradp
         visc[2, i] = s * vz
 
 
-def compute_gradients(data, vol, cells, prm, grad, lmin, n=None) -> None:
+_NO_MATRIX = np.zeros((6, 0))
+
+
+def compute_gradients(data, vol, cells, prm, grad, lmin, n=None, bmat=None) -> None:
     """Pass 1 for the first ``n`` particles (all live ones by default).
 
     data: (>=7, N) block (x, y, z, u, v, w, rho); vol: (N,) volumes m/rho [m^d];
-    cells: CellList of the sorted particles; grad (3, N) and lmin (N,) are written.
+    cells: CellList of the sorted particles; grad (3, N) and lmin (N,) are written, and
+    the raw matrix B (6, N) into ``bmat`` when given.
     """
     n = data.shape[1] if n is None else n
-    _gradients(n, data, vol, cells.cell, cells.start, cells.grid.shape_array, prm, grad, lmin)
+    bmat = _NO_MATRIX if bmat is None else bmat
+    _gradients(n, data, vol, cells.cell, cells.start, cells.grid.shape_array, prm, grad, lmin, bmat)
 
 
 def compute_fluid_rates(data, vol, p, grad, cells, prm, drho, gradp, visc, n=None) -> None:
@@ -171,38 +179,10 @@ def finish_rates(state, gradp, visc, drho, gamma, gravity, out) -> None:
     out[6] = drho
 
 
-@parallel
-def _matrix(n, data, vol, cell, start, shape, prm, out):
-    kid = int(prm[KID])
-    inv_h2, kc, r2max = prm[INV_H2], prm[KC], prm[R2]
-    nx, ny = shape[0], shape[1]
-    for i in prange(n):
-        xi, yi, zi = data[0, i], data[1, i], data[2, i]
-        x0, x1, y0, y1, z0, z1 = cell_window(cell[i], shape)
-        bxx = bxy = bxz = byy = byz = bzz = 0.0
-        for jz in range(z0, z1):
-            for jy in range(y0, y1):
-                row = nx * (jy + ny * jz)
-                for j in range(np.uint64(start[row + x0]), np.uint64(start[row + x1 + 1])):
-                    dx = data[0, j] - xi
-                    dy = data[1, j] - yi
-                    dz = data[2, j] - zi
-                    r2 = dx * dx + dy * dy + dz * dz
-                    w, f = kernel_wf(kid, r2, inv_h2, kc)
-                    fv = f * vol[j] if (r2 < r2max and r2 > 0.0) else 0.0
-                    bxx += fv * dx * dx
-                    bxy += fv * dx * dy
-                    bxz += fv * dx * dz
-                    byy += fv * dy * dy
-                    byz += fv * dy * dz
-                    bzz += fv * dz * dz
-        out[0, i], out[1, i], out[2, i] = bxx, bxy, bxz
-        out[3, i], out[4, i], out[5, i] = byy, byz, bzz
-
 
 def renormalisation_matrix(data, vol, cells, prm, n=None) -> np.ndarray:
     """B_i = sum_j F_ij V_j r_ji (x) r_ji as (6, n) rows xx, xy, xz, yy, yz, zz (METHOD 1.3)."""
     n = data.shape[1] if n is None else n
     out = np.zeros((6, n))
-    _matrix(n, data, vol, cells.cell, cells.start, cells.grid.shape_array, prm, out)
+    compute_gradients(data, vol, cells, prm, np.zeros((3, n)), np.zeros(n), n=n, bmat=out)
     return out
