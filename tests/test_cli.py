@@ -68,3 +68,79 @@ def test_readme_key_reference_is_generated_from_the_dataclasses():
     text = (Path(__file__).resolve().parents[1] / "README.md").read_text()
     block = text.split("<!-- keys:begin -->\n", 1)[1].split("<!-- keys:end -->", 1)[0]
     assert block.strip() == keys_markdown().strip()
+
+
+def _bad_inputs(tmp):
+    """(argv, expected message fragment, exit code): every one a distinct user mistake."""
+    def write(name, text):
+        path = tmp / name
+        path.write_text(text)
+        return str(path)
+
+    good_ckpt = tmp / "other" / "checkpoints"
+    return [
+        (["run", str(tmp / "missing.toml")], "case file not found", 2),
+        (["run", write("syntax.toml", "case = 'dambreak2d'\n[numerics\n")], "TOML syntax error", 2),
+        (["run", write("nocase.toml", "[run]\nt_end = 1.0\n")], "missing top-level key 'case'", 2),
+        (["run", write("casetype.toml", "case = 3\n")], "expected a case name string", 2),
+        (["run", write("typo.toml", "case = 'dambreak2d'\n[numerics]\ncfll = 1\n")], "Did you mean 'cfl'", 2),
+        (["run", write("table.toml", "case = 'dambreak2d'\nnumerics = 3\n")], "expected a table of keys", 2),
+        (["run", write("section.toml", "case = 'dambreak2d'\n[solver]\ncfl = 1\n")], "unknown section [solver]", 2),
+        (["run", "dambrake2d"], "Did you mean 'dambreak2d'", 2),
+        (["run", "dambreak2d", "--set", "numerics.cfl=fast"], "expected a number", 2),
+        (["run", "dambreak2d", "--set", "geometry.a=-0.05"], "expected a value > 0.0 m", 2),
+        (["run", "hydrostatic2d", "--set", "geometry.depth_over_dx=-20"], "expected a value >= 4", 2),
+        (["run", "hydrostatic2d", "--set", "geometry.length=0.05"], "smaller than two particle spacings", 2),
+        (["run", "dambreak2d", "--set", "geometry.column_height=0.01", "--set", "geometry.a_over_dx=4"],
+         "holds no particles", 2),
+        (["run", "hydrostatic2d", "--set", "geometry.wall_height=0.5"], "must be >= geometry.depth", 2),
+        (["run", "dambreak2d", "--set", "geometry.column_height=4"], "exceeds geometry.wall_height", 2),
+        (["run", "standingwave2d", "--set", "geometry.amplitude=0.4"], "well below the depth", 2),
+        (["run", "dambreak2d", "--set", "run.output_format=xml"], "expected one of 'vtkhdf', 'vtu'", 2),
+        (["run", "dambreak2d", "--set", "numerics.gamma=yes"], "expected true or false", 2),
+        (["run", "dambreak2d", "--set", "run.t_end"], "expected section.key=value", 2),
+        (["run", "dambreak2d", "--resume", str(tmp / "nothere.h5")], "checkpoint file not found", 2),
+        (["run", "dambreak2d", "--resume", write("junk.h5", "not hdf5")], "unreadable checkpoint", 2),
+        (["run", "dambreak2d", "--set", "geometry.a_over_dx=4", "--out", str(tmp / "mismatch"),
+          "--resume", str(good_ckpt)], "different problem", 2),
+    ]
+
+
+def test_at_least_fifteen_bad_inputs_each_with_its_message_and_exit_code(tmp_path, capsys):
+    from shipsph import cases
+    from shipsph.cli.main import main
+    from shipsph.io import list_checkpoints
+
+    sim = cases.build("dambreak2d", ["geometry.a_over_dx=6", "run.t_end=0.01", "run.output_interval=0.01",
+                                     "run.progress=false"])
+    sim.run(tmp_path / "other")
+    ckpt = list_checkpoints(tmp_path / "other" / "checkpoints")[-1]
+    table = _bad_inputs(tmp_path)
+    table[-1][0][-1] = str(ckpt)
+    assert len({msg for _, msg, _ in table}) >= 15
+    for argv, message, code in table:
+        rc = main(argv)
+        err = capsys.readouterr().err
+        assert rc == code, (argv, err)
+        assert message in err, (argv, err)
+        lines = err.strip().splitlines()
+        assert "Traceback" not in err and lines[-1].startswith("shipsph: error:"), (argv, err)
+        assert sum(line.startswith("shipsph: error:") for line in lines) == 1, (argv, err)  # one paragraph
+
+
+def test_guard_writes_the_offending_particles_and_the_last_good_state(tmp_path):
+    from shipsph.io import read_checkpoint
+
+    out = tmp_path / "bad"
+    res = shipsph("run", "hydrostatic2d", "--set", "geometry.depth_over_dx=10", "--set", "numerics.cfl=20",
+                  "--set", "numerics.c0_factor=2", "--set", "run.t_end=1.0", "--out", str(out))
+    assert res.returncode == 3
+    pts, fields, t_bad = read_vtkhdf(out / "failure" / "offending_particles.vtkhdf")
+    assert pts.shape[0] >= 1 and fields["global_id"].size == pts.shape[0]
+    assert str(fields["global_id"][0]) in res.stderr
+    good_pts, good_fields, t_good = read_vtkhdf(out / "failure" / "last_good_state.vtkhdf")
+    assert t_good < t_bad and np.all(np.isfinite(good_pts))
+    arrays, attrs = read_checkpoint(out / "failure" / "last_good_state.h5")
+    assert attrs["time"] == t_good and arrays["gid"].size == good_pts.shape[0]
+    status = json.loads((out / "status.json").read_text())
+    assert status["state"] == "failed" and "numerics.cfl" in status["message"]

@@ -57,7 +57,11 @@ class RunConfig:
     output_interval: float = spec(0.1, "interval between diagnostics rows and snapshots", "s", gt=0.0)
     snapshot_every: int = spec(1, "write a particle snapshot every this many outputs (0: first and last only)", ge=0)
     max_steps: int = spec(0, "stop after this many steps (0: no limit)", ge=0)
-    progress: bool = spec(True, "progress bar on a terminal")
+    progress: bool = spec(True, "progress bar on a terminal (log rows otherwise)")
+    output_format: str = spec("vtkhdf", "particle snapshot format: VTKHDF (.vtkhdf + .series) or the VTU + PVD fallback", choices=("vtkhdf", "vtu"))
+    checkpoint_every: int = spec(0, "write a checkpoint every this many steps (0: off)", ge=0)
+    checkpoint_interval: float = spec(1800.0, "write a checkpoint every this much wall-clock time (0: off); one is also written at the end and on SIGINT/SIGTERM", "s", ge=0.0)
+    checkpoints_kept: int = spec(2, "number of newest checkpoints kept in OUT/checkpoints", ge=1)
 
 
 @dataclass(frozen=True)
@@ -73,6 +77,12 @@ class Config:
 
     def digest(self) -> str:
         return hashlib.sha256(json.dumps(self.to_dict(), sort_keys=True).encode()).hexdigest()[:16]
+
+    def problem_digest(self) -> str:
+        """Hash of what defines the physical problem (case, geometry, start-up): a checkpoint
+        resumes only under the same problem digest ([numerics] and [run] may change)."""
+        d = {k: v for k, v in self.to_dict().items() if k not in ("numerics", "run")}
+        return hashlib.sha256(json.dumps(d, sort_keys=True).encode()).hexdigest()[:16]
 
     def to_toml(self) -> str:
         lines = [f'case = "{self.case}"', ""]

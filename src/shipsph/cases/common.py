@@ -9,7 +9,7 @@ import numpy as np
 
 from shipsph.backend import set_threads
 from shipsph.boundaries import WallOptions, walls_from_mesh
-from shipsph.config import Config
+from shipsph.config import Config, ConfigError
 from shipsph.kernels import make_kernel
 from shipsph.model import Model, ModelOptions
 from shipsph.neighbours import CellGrid
@@ -38,6 +38,9 @@ def build_model(cfg: Config, *, dim: int, dx: float, fluid: Fluid, tank_mesh, do
     c0 = nc.c0_factor * u_ref
     scheme = SchemeParams(kernel, RHO0, c0, delta=nc.delta, alpha=nc.alpha, gravity=(0.0, 0.0, -G))
     pos = fluid.positions
+    if len(pos) == 0:
+        raise ConfigError(f"case {cfg.case}: the fluid region holds no particles at dx = {dx:g} m; it is thinner "
+                          "than half a particle spacing. Enlarge the water (geometry) or refine the resolution.")
     rho = hydrostatic_density(pos[:, 2], fluid.z_fs, G, c0, RHO0)
     store = ParticleStore(len(pos))
     vel = 0.0 if fluid.velocities is None else fluid.velocities

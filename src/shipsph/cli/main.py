@@ -17,6 +17,7 @@ from shipsph.config import ConfigError
 
 EXIT_USER = 2
 EXIT_BLOWUP = 3
+EXIT_SIGNAL = 128  # + signal number, as a shell reports it
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -28,6 +29,8 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument("--set", action="append", default=[], metavar="SECTION.KEY=VALUE",
                      help="override one configuration value (repeatable)")
     run.add_argument("--out", default=None, help="output folder (default: results/CASE)")
+    run.add_argument("--resume", default=None, metavar="auto|PATH",
+                     help="continue from the newest valid checkpoint in OUT/checkpoints (auto) or from PATH")
     run.add_argument("--figure", action="store_true", help="save a picture of the final state")
     chk = sub.add_parser("check", help="validate a case and print its size and cost")
     chk.add_argument("case")
@@ -38,10 +41,12 @@ def _parser() -> argparse.ArgumentParser:
 
 
 def main(argv=None) -> int:
+    from shipsph.io import CheckpointError
+
     args = _parser().parse_args(argv)
     try:
         return {"run": _run, "check": _check, "cases": _cases, "info": _info}[args.command](args)
-    except ConfigError as exc:
+    except (ConfigError, CheckpointError) as exc:
         print(f"shipsph: error: {exc}", file=sys.stderr)
         return EXIT_USER
     except KeyboardInterrupt:
@@ -51,7 +56,7 @@ def main(argv=None) -> int:
 
 def _run(args) -> int:
     from shipsph import cases
-    from shipsph.simulation import SimulationError
+    from shipsph.simulation import RunInterrupted, SimulationError
 
     cfg = cases.load_config(args.case, args.set)
     sim = cases.build(cfg)
@@ -59,10 +64,19 @@ def _run(args) -> int:
     print(f"shipsph {__version__}: {cfg.case}, {sim.model.store.n} particles, "
           f"{sim.model.walls.n} wall elements -> {out}", file=sys.stderr)
     try:
-        result = sim.run(out)
+        result = sim.run(out, resume=args.resume)
     except SimulationError as exc:
-        print(f"shipsph: error: {exc}", file=sys.stderr)
+        print(f"shipsph: error: {exc} The offending particles and the last good state are in {out / 'failure'}.",
+              file=sys.stderr)
         return EXIT_BLOWUP
+    except RunInterrupted as exc:
+        print(f"shipsph: {exc}. Continue with: shipsph run {args.case} --out {out} --resume auto", file=sys.stderr)
+        return EXIT_SIGNAL + exc.signum
+    if result.resumed_from is not None:
+        print(f"resumed from {result.resumed_from}", file=sys.stderr)
+    if not result.rows:
+        print(f"nothing to do: the checkpoint is already at t_end = {cfg.run.t_end} s", file=sys.stderr)
+        return 0
     last = result.rows[-1]
     print(f"done: t = {last['time']:.4g} s in {result.steps} steps, {result.wall_seconds:.1f} s wall; "
           f"max|u| = {last['max_u']:.3g} m/s, clamp events {last['clamp_events']}, "

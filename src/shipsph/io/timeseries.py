@@ -5,13 +5,26 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
+from shipsph.io.atomic import write_text_atomic
+
 
 class CsvWriter:
-    def __init__(self, path, columns):
+    """keep_rows: continue an existing file after its first ``keep_rows`` data rows
+    (a resumed run); the header must match ``columns``."""
+
+    def __init__(self, path, columns, keep_rows: int | None = None):
         self.path = Path(path)
         self.columns = list(columns)
-        self._fh = self.path.open("w", buffering=1)
-        self._fh.write(",".join(self.columns) + "\n")
+        header = ",".join(self.columns) + "\n"
+        if keep_rows is None or not self.path.is_file():
+            self._fh = self.path.open("w", buffering=1)
+            self._fh.write(header)
+            return
+        lines = self.path.read_text().splitlines(keepends=True)
+        if not lines or lines[0] != header:
+            raise ValueError(f"{self.path}: columns differ from this run's; cannot continue it")
+        write_text_atomic(self.path, "".join(lines[: 1 + keep_rows]))
+        self._fh = self.path.open("a", buffering=1)
 
     def write(self, row: dict) -> None:
         missing = [c for c in self.columns if c not in row]

@@ -71,4 +71,16 @@ class SeriesIndex:
 
     def add(self, filename: str, time: float) -> None:
         self.files.append({"name": filename, "time": float(time)})
+        self._write()
+
+    def keep_until(self, time: float) -> None:
+        """Drop entries after ``time`` (a resumed run rewrites them)."""
+        self.files = [f for f in self.files if f["time"] <= time]
+        self._write()
+
+    def load(self) -> None:
+        if self.path.is_file():
+            self.files = json.loads(self.path.read_text())["files"]
+
+    def _write(self) -> None:
         write_text_atomic(self.path, json.dumps({"file-series-version": "1.0", "files": self.files}, indent=1))

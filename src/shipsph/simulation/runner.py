@@ -1,16 +1,21 @@
-"""Simulation: run a Model to t_end with outputs on a fixed schedule.
+"""Simulation: run a Model to t_end with outputs, checkpoints and a guard.
 
 Every ``output_interval`` the loop lands exactly on the output time, appends a row to
-``diagnostics.csv`` (global sums plus the case's own probes) and, on the snapshot
-schedule, writes a VTKHDF particle file (the first at t = 0) indexed by
-``particles.vtkhdf.series``. A guard checks every step for NaN, implausible density and
-particles leaving the domain, and stops the run with an explanation.
+``diagnostics.csv`` (global sums plus the case's own probes), rewrites ``status.json``
+and, on the snapshot schedule, writes a particle file (the first at t = 0) indexed by
+``particles.vtkhdf.series`` (or ``particles.pvd`` for VTU output). Checkpoints go to
+``checkpoints/`` on a step or wall-clock interval, at the end and on SIGINT/SIGTERM;
+``run(resume=...)`` continues from one bit for bit. A guard checks every step for NaN,
+implausible density and particles leaving the domain; it stops the run, writes the
+offending particles and the last good state to ``failure/`` and explains the likely cause.
 """
 
 from __future__ import annotations
 
 import math
+import signal
 import sys
+import threading
 import time as _time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -18,8 +23,24 @@ from typing import Callable
 
 import numpy as np
 
+from shipsph.config import ConfigError
 from shipsph.diagnostics import summary
-from shipsph.io import CsvWriter, SeriesIndex, write_text_atomic, write_vtkhdf
+from shipsph.io import (
+    CheckpointError,
+    CsvWriter,
+    PvdIndex,
+    SeriesIndex,
+    checkpoint_name,
+    list_checkpoints,
+    newest_valid_checkpoint,
+    read_checkpoint,
+    write_checkpoint,
+    write_text_atomic,
+    write_vtkhdf,
+    write_vtu,
+)
+from shipsph.simulation.monitor import Monitor
+from shipsph.simulation.restart import model_arrays, restore_model
 
 BASE_COLUMNS = ("time", "dt", "n_particles", "mass", "e_kin", "e_pot", "e_elastic", "max_u",
                 "rho_min", "rho_max", "clamp_events", "inside_walls")
@@ -30,12 +51,22 @@ class SimulationError(RuntimeError):
     """The run became unphysical; the message says what happened and what to change."""
 
 
+class RunInterrupted(RuntimeError):
+    """SIGINT/SIGTERM arrived; a checkpoint was written first."""
+
+    def __init__(self, signum: int, time: float, step: int, checkpoint: Path | None):
+        self.signum, self.time, self.step, self.checkpoint = signum, time, step, checkpoint
+        where = f"; checkpoint {checkpoint}" if checkpoint else ""
+        super().__init__(f"stopped by {signal.Signals(signum).name} at t = {time:.6g} s (step {step}){where}")
+
+
 @dataclass
 class RunResult:
     rows: list = field(default_factory=list)
     steps: int = 0
     wall_seconds: float = 0.0
     out_dir: Path | None = None
+    resumed_from: Path | None = None
 
     def column(self, name: str) -> np.ndarray:
         return np.array([r[name] for r in self.rows])
@@ -49,8 +80,9 @@ class Simulation:
         self.config = config
         self.probes = dict(probes or {})
         self.name = name or config.case
+        self._signal = None
 
-    # ------------------------------------------------------------------------------
+    # -- what is measured and written ----------------------------------------------------
     def row(self) -> dict:
         m = self.model
         s = summary(m.store, m.scheme.rho0, m.scheme.c0, m.gravity(m.time))
@@ -62,38 +94,42 @@ class Simulation:
             r[name] = f(m)
         return r
 
-    def snapshot(self, path: Path) -> None:
+    def snapshot(self, path: Path, mask: np.ndarray | None = None) -> None:
+        """Write the particles (or those in ``mask``) in the configured format."""
         m = self.model
         m.refresh_derived()
         st, n = m.store, m.store.n
-        write_vtkhdf(
-            path,
-            st.positions.T,
-            {
-                "velocity": st.velocities.T,
-                "pressure": m.p[:n],
-                "density": st["rho"],
-                "volume": m.vol[:n],
-                "mass": st["m"],
-                "gamma": m.gamma[:n],
-                "lambda_min": m.lmin[:n],
-                "kind": st.kinds.astype(np.int32),
-                "global_id": st.ids,
-            },
-            time=m.time,
-        )
+        sel = slice(None) if mask is None else mask
+        fields = {
+            "velocity": st.velocities.T[sel],
+            "pressure": m.p[:n][sel],
+            "density": st["rho"][sel],
+            "volume": m.vol[:n][sel],
+            "mass": st["m"][sel],
+            "gamma": m.gamma[:n][sel],
+            "lambda_min": m.lmin[:n][sel],
+            "kind": st.kinds.astype(np.int32)[sel],
+            "global_id": st.ids[sel],
+        }
+        writer = write_vtu if path.suffix == ".vtu" else write_vtkhdf
+        writer(path, st.positions.T[sel], fields, time=m.time)
+
+    def _bad_particles(self):
+        st = self.model.store
+        bad_nan = ~np.all(np.isfinite(st.state), axis=0)
+        with np.errstate(invalid="ignore"):
+            bad_rho = ~(np.abs(st["rho"] / self.model.scheme.rho0 - 1.0) <= DENSITY_BAND)
+        bad_out = self.model.grid.outside(st.positions) & ~bad_nan
+        return bad_nan, bad_rho & ~bad_nan, bad_out
 
     def check(self) -> None:
+        """Raise SimulationError if any particle is NaN, off in density or out of the domain."""
         m = self.model
-        st = m.store
-        rho0 = m.scheme.rho0
-        bad_nan = ~np.all(np.isfinite(st.state), axis=0)
-        bad_rho = np.abs(st["rho"] / rho0 - 1.0) > DENSITY_BAND
-        bad_out = m.grid.outside(st.positions)
+        bad_nan, bad_rho, bad_out = self._bad_particles()
         bad = bad_nan | bad_rho | bad_out
         if not bad.any():
             return
-        ids = st.ids[bad][:10].tolist()
+        ids = m.store.ids[bad][:10].tolist()
         what = []
         if bad_nan.any():
             what.append(f"{int(bad_nan.sum())} particle(s) with NaN/inf state")
@@ -110,26 +146,55 @@ class Simulation:
             f"(global ids {ids}). {hint}"
         )
 
-    # ------------------------------------------------------------------------------
-    def run(self, out_dir=None) -> RunResult:
+    # -- checkpoints ---------------------------------------------------------------------
+    def write_checkpoint(self, folder: Path, n_out: int) -> Path:
+        arrays, attrs = model_arrays(self.model)
+        attrs.update(n_out=n_out, case=self.config.case, config_toml=self.config.to_toml(),
+                     problem_digest=self.config.problem_digest(), threads=_threads())
+        folder.mkdir(parents=True, exist_ok=True)
+        path = folder / checkpoint_name(self.model.step_count)
+        write_checkpoint(path, arrays, attrs)
+        for old in list_checkpoints(folder)[: -self.config.run.checkpoints_kept]:
+            old.unlink(missing_ok=True)
+        return path
+
+    # -- the loop ------------------------------------------------------------------------
+    def run(self, out_dir=None, resume=None) -> RunResult:
+        """resume: None (fresh), "auto" (newest valid checkpoint in OUT/checkpoints, else
+        fresh) or a checkpoint path."""
         rc = self.config.run
         m = self.model
         out = Path(out_dir) if out_dir is not None else None
+        result = RunResult(out_dir=out)
+        n_out = 0
+        if resume is not None:
+            path = _resolve_resume(resume, out)
+            if path is not None:
+                n_out = self._restore(path)
+                result.resumed_from = path
         series = csv = None
+        ext = ".vtu" if rc.output_format == "vtu" else ".vtkhdf"
+        columns = list(BASE_COLUMNS) + list(self.probes)
         if out is not None:
             out.mkdir(parents=True, exist_ok=True)
             (out / "particles").mkdir(exist_ok=True)
             write_text_atomic(out / "case.toml", self.config.to_toml())
             write_text_atomic(out / "case.sha256", self.config.digest() + "\n")
-            series = SeriesIndex(out / "particles.vtkhdf.series")
-        result = RunResult(out_dir=out)
-        columns = list(BASE_COLUMNS) + list(self.probes)
-        if out is not None:
-            csv = CsvWriter(out / "diagnostics.csv", columns)
-        n_out = 0
+            series = PvdIndex(out / "particles.pvd") if ext == ".vtu" else SeriesIndex(out / "particles.vtkhdf.series")
+            if result.resumed_from is not None:
+                series.load()
+                series.keep_until(m.time)
+            try:
+                csv = CsvWriter(out / "diagnostics.csv", columns,
+                                keep_rows=n_out if result.resumed_from is not None else None)
+            except ValueError as exc:
+                raise ConfigError(f"cannot resume: {exc}") from None
+        ckpt_dir = out / "checkpoints" if out is not None else None
         t_end = rc.t_end
         n_outputs = int(math.floor(t_end / rc.output_interval + 1e-9))
-        bar = self._progress(t_end)
+        monitor = Monitor(self.name, out, rc.progress, t_end, m)
+        last_ckpt_wall = _time.perf_counter()
+        last_ckpt: Path | None = None
         t0 = _time.perf_counter()
 
         def output(final: bool = False):
@@ -140,37 +205,139 @@ class Simulation:
                 csv.write(row)
             every = rc.snapshot_every
             if series is not None and (n_out == 0 or final or (every and n_out % every == 0)):
-                name = f"particles/{self.name}_{n_out:05d}.vtkhdf"
+                name = f"particles/{self.name}_{n_out:05d}{ext}"
                 self.snapshot(out / name)
                 series.add(name, m.time)
             n_out += 1
+            monitor.output(row, last_ckpt)
 
+        def checkpoint():
+            nonlocal last_ckpt, last_ckpt_wall
+            if ckpt_dir is not None:
+                last_ckpt = self.write_checkpoint(ckpt_dir, n_out)
+                last_ckpt_wall = _time.perf_counter()
+
+        previous = self._install_signal_handlers()
+        good = None
         try:
-            output()
+            if result.resumed_from is None:
+                output()
             while m.time < t_end * (1 - 1e-12):
+                good = (m.store.copy(), m.time, m.step_count)
                 next_t = min(t_end, rc.output_interval * n_out)
                 dt = m.step(dt_max=max(next_t - m.time, 1e-300))
                 self.check()
-                if bar is not None:
-                    bar.update(dt)
+                monitor.step(dt)
                 if m.time >= next_t * (1 - 1e-12) or m.time >= t_end * (1 - 1e-12):
                     output(final=m.time >= t_end * (1 - 1e-12) or n_out >= n_outputs)
                 if rc.max_steps and m.step_count >= rc.max_steps:
                     if not result.rows or result.rows[-1]["time"] != m.time:
                         output(final=True)
                     break
+                if (rc.checkpoint_every and m.step_count % rc.checkpoint_every == 0) or (
+                        rc.checkpoint_interval and _time.perf_counter() - last_ckpt_wall >= rc.checkpoint_interval):
+                    checkpoint()
+                if self._signal is not None:
+                    checkpoint()
+                    monitor.finish("interrupted", last_ckpt)
+                    raise RunInterrupted(self._signal, m.time, m.step_count, last_ckpt)
+            checkpoint()
+            monitor.finish("finished", last_ckpt)
+        except SimulationError as exc:
+            if out is not None and good is not None:
+                self._write_failure(out / "failure", good, exc, n_out)
+            monitor.finish("failed", last_ckpt, str(exc))
+            raise
         finally:
-            if bar is not None:
-                bar.close()
+            self._restore_signal_handlers(previous)
+            monitor.close()
             if csv is not None:
                 csv.close()
         result.steps = m.step_count
         result.wall_seconds = _time.perf_counter() - t0
         return result
 
-    def _progress(self, t_end):
-        if not self.config.run.progress or not sys.stderr.isatty():
-            return None
-        from tqdm import tqdm
+    def _restore(self, path: Path) -> int:
+        arrays, attrs = read_checkpoint(path)
+        if attrs.get("case") != self.config.case:
+            raise CheckpointError(f"{path}: written by case {attrs.get('case')!r}, not {self.config.case!r}.")
+        if attrs.get("problem_digest") != self.config.problem_digest():
+            raise CheckpointError(
+                f"{path}: written for a different problem (digest {attrs.get('problem_digest')}, this case "
+                f"{self.config.problem_digest()}); only [numerics] and [run] keys may change on resume. "
+                "The checkpoint's configuration is stored in its 'config_toml' attribute.")
+        changed = _changed_numerics(attrs.get("config_toml", ""), self.config)
+        if changed:
+            print(f"shipsph: note: resuming with changed numerics ({changed}); the run will not reproduce an "
+                  "uninterrupted one bit for bit.", file=sys.stderr)
+        restore_model(self.model, arrays, attrs, str(path))
+        return int(attrs["n_out"])
 
-        return tqdm(total=t_end, unit="s(sim)", desc=self.name, bar_format="{l_bar}{bar}| {n:.3f}/{total:.3f} s [{elapsed}<{remaining}]")
+    def _write_failure(self, folder: Path, good, exc: SimulationError, n_out: int) -> None:
+        """The offending particles now, and the last good state (snapshot + checkpoint)."""
+        m = self.model
+        folder.mkdir(parents=True, exist_ok=True)
+        bad_nan, bad_rho, bad_out = self._bad_particles()
+        bad = bad_nan | bad_rho | bad_out
+        st = m.store
+        write_vtkhdf(folder / "offending_particles.vtkhdf", np.nan_to_num(st.positions.T[bad]),
+                     {"velocity": st.velocities.T[bad], "density": st["rho"][bad], "global_id": st.ids[bad],
+                      "nan": bad_nan[bad].astype(np.int8), "density_out_of_band": bad_rho[bad].astype(np.int8),
+                      "outside_domain": bad_out[bad].astype(np.int8)}, time=m.time)
+        store, t, step = good
+        m.store, m.time, m.step_count = store, t, step
+        self.snapshot(folder / "last_good_state.vtkhdf")
+        arrays, attrs = model_arrays(m)
+        attrs.update(n_out=n_out, case=self.config.case, config_toml=self.config.to_toml(),
+                     problem_digest=self.config.problem_digest(), threads=_threads())
+        write_checkpoint(folder / "last_good_state.h5", arrays, attrs)
+        write_text_atomic(folder / "README.txt", f"{exc}\n\noffending_particles.vtkhdf: the particles that "
+                          "tripped the guard, one step after\nlast_good_state.vtkhdf / last_good_state.h5: the state "
+                          f"at t = {m.time:.6g} s (step {m.step_count}), a snapshot for ParaView and a checkpoint\n"
+                          "for `shipsph run ... --resume failure/last_good_state.h5`.\n")
+
+    # -- signals -------------------------------------------------------------------------
+    def _install_signal_handlers(self):
+        self._signal = None
+        if threading.current_thread() is not threading.main_thread():
+            return None
+
+        def handler(signum, frame):
+            if self._signal is not None:  # second signal: stop now
+                signal.signal(signum, signal.SIG_DFL)
+                raise KeyboardInterrupt
+            self._signal = signum
+
+        return {s: signal.signal(s, handler) for s in (signal.SIGINT, signal.SIGTERM)}
+
+    def _restore_signal_handlers(self, previous) -> None:
+        for s, h in (previous or {}).items():
+            signal.signal(s, h)
+
+
+def _resolve_resume(resume, out: Path | None) -> Path | None:
+    if str(resume) == "auto":
+        if out is None:
+            raise ConfigError("--resume auto needs an output folder (--out) to look for checkpoints in.")
+        return newest_valid_checkpoint(out / "checkpoints")
+    path = Path(resume)
+    read_checkpoint(path)  # raises CheckpointError with the reason
+    return path
+
+
+def _changed_numerics(toml_text: str, cfg) -> str:
+    import tomllib
+
+    try:
+        old = tomllib.loads(toml_text).get("numerics", {})
+    except tomllib.TOMLDecodeError:
+        return ""
+    new = cfg.to_dict()["numerics"]
+    return ", ".join(f"{k}: {old[k]!r} -> {v!r}" for k, v in new.items() if k in old and old[k] != v)
+
+
+def _threads() -> int:
+    from shipsph.backend import get_threads
+
+    return int(get_threads())
+

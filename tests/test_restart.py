@@ -1,0 +1,143 @@
+"""Checkpoint and restart: a killed or interrupted run resumes to the uninterrupted answer bit for bit."""
+
+from __future__ import annotations
+
+import json
+import random
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from shipsph.io import CheckpointError, list_checkpoints, read_checkpoint, read_vtkhdf
+
+CASE = ["dambreak2d", "--set", "geometry.a_over_dx=10", "--set", "run.t_end=1.2",
+        "--set", "run.output_interval=0.1", "--set", "run.snapshot_every=4", "--set", "run.progress=true"]
+
+
+def _cmd(*args):
+    return [sys.executable, "-m", "shipsph.cli.main", "run", *CASE, *args]
+
+
+@pytest.fixture(scope="module")
+def reference(tmp_path_factory):
+    """The uninterrupted run."""
+    out = tmp_path_factory.mktemp("reference")
+    res = subprocess.run(_cmd("--out", str(out)), capture_output=True, text=True)
+    assert res.returncode == 0, res.stderr
+    return out
+
+
+def _same_outputs(a: Path, b: Path):
+    assert (a / "diagnostics.csv").read_text() == (b / "diagnostics.csv").read_text()
+    sa = json.loads((a / "particles.vtkhdf.series").read_text())
+    sb = json.loads((b / "particles.vtkhdf.series").read_text())
+    assert sa == sb
+    for entry in sa["files"]:
+        pa, fa, ta = read_vtkhdf(a / entry["name"])
+        pb, fb, tb = read_vtkhdf(b / entry["name"])
+        oa, ob = np.argsort(fa["global_id"]), np.argsort(fb["global_id"])
+        assert ta == tb
+        assert np.array_equal(pa[oa], pb[ob]), entry["name"]
+        for k in fa:
+            assert np.array_equal(fa[k][oa], fb[k][ob]), (entry["name"], k)
+    ca, _ = read_checkpoint(list_checkpoints(a / "checkpoints")[-1])
+    cb, _ = read_checkpoint(list_checkpoints(b / "checkpoints")[-1])
+    for k in ca:
+        assert np.array_equal(ca[k], cb[k]), k
+
+
+def _wait_for(predicate, proc, timeout=120.0):
+    t0 = time.monotonic()
+    while not predicate():
+        assert proc.poll() is None, "the run finished before it could be stopped"
+        assert time.monotonic() - t0 < timeout
+        time.sleep(0.005)
+
+
+def test_killed_run_resumes_bit_for_bit(reference, tmp_path):
+    out = tmp_path / "killed"
+    kill_after = random.Random().randrange(100, 1200, 50)  # the step whose checkpoint we wait for
+    proc = subprocess.Popen(_cmd("--out", str(out), "--set", "run.checkpoint_every=50"),
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+
+    def reached():
+        ck = list_checkpoints(out / "checkpoints")
+        return bool(ck) and int(ck[-1].stem.split("_")[1]) >= kill_after
+
+    _wait_for(reached, proc)
+    proc.kill()
+    proc.wait()
+    res = subprocess.run(_cmd("--out", str(out), "--resume", "auto"), capture_output=True, text=True)
+    assert res.returncode == 0, res.stderr
+    assert "resumed from" in res.stderr, f"kill after step {kill_after}: {res.stderr}"
+    _same_outputs(reference, out)
+
+
+def test_sigint_leaves_a_valid_checkpoint_and_resumes_bit_for_bit(reference, tmp_path):
+    out = tmp_path / "sigint"
+    proc = subprocess.Popen(_cmd("--out", str(out), "--set", "run.checkpoint_interval=0"),
+                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+
+    def running():
+        try:
+            st = json.loads((out / "status.json").read_text())
+        except (OSError, ValueError):
+            return False
+        return st["state"] == "running" and st["step"] > 0
+
+    _wait_for(running, proc)
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 128 + signal.SIGINT, err
+    assert "stopped by SIGINT" in err and "--resume auto" in err and "Traceback" not in err
+    ck = list_checkpoints(out / "checkpoints")
+    assert len(ck) == 1
+    arrays, attrs = read_checkpoint(ck[0])
+    assert 0 < attrs["time"] < 1.2 and arrays["gid"].size == attrs["n_particles"]
+    assert json.loads((out / "status.json").read_text())["state"] == "interrupted"
+    res = subprocess.run(_cmd("--out", str(out), "--resume", "auto"), capture_output=True, text=True)
+    assert res.returncode == 0, res.stderr
+    _same_outputs(reference, out)
+
+
+def test_checkpoint_is_independent_of_particle_order(tmp_path):
+    """Particles are written by global id, so the file does not depend on the in-memory order."""
+    from shipsph import cases
+
+    sim = cases.build("dambreak2d", ["geometry.a_over_dx=6", "run.t_end=0.05", "run.output_interval=0.05",
+                                     "run.progress=false"])
+    sim.run(tmp_path / "a")
+    arrays, _ = read_checkpoint(list_checkpoints(tmp_path / "a" / "checkpoints")[-1])
+    assert np.all(np.diff(arrays["gid"]) > 0)
+    st = sim.model.store
+    st.permute(np.random.default_rng(1).permutation(st.n))
+    path = sim.write_checkpoint(tmp_path / "b", n_out=0)
+    again, _ = read_checkpoint(path)
+    for k in arrays:
+        assert np.array_equal(arrays[k], again[k]), k
+
+
+def test_bad_checkpoints_are_refused_with_the_reason(tmp_path):
+    from shipsph import cases
+
+    sim = cases.build("dambreak2d", ["geometry.a_over_dx=6", "run.t_end=0.02", "run.output_interval=0.01",
+                                     "run.progress=false"])
+    sim.run(tmp_path / "a")
+    good = list_checkpoints(tmp_path / "a" / "checkpoints")[-1]
+    truncated = tmp_path / "checkpoint_000000001.h5"
+    truncated.write_bytes(good.read_bytes()[:200])
+    with pytest.raises(CheckpointError, match="unreadable checkpoint"):
+        read_checkpoint(truncated)
+    other = cases.build("dambreak2d", ["geometry.a_over_dx=8", "run.progress=false"])
+    with pytest.raises(CheckpointError, match="different problem"):
+        other.run(tmp_path / "b", resume=good)
+    # --resume auto skips an invalid newest file and takes the one before
+    (tmp_path / "a" / "checkpoints" / "checkpoint_999999999.h5").write_bytes(b"garbage")
+    from shipsph.io import newest_valid_checkpoint
+
+    assert newest_valid_checkpoint(tmp_path / "a" / "checkpoints") == good
