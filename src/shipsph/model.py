@@ -19,11 +19,18 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from shipsph.boundaries import WallElements, WallOptions, add_wall_terms, clamp_to_walls, count_inside_walls
+from shipsph.boundaries import (
+    MirrorPlane,
+    WallElements,
+    WallOptions,
+    add_wall_terms,
+    clamp_to_walls,
+    count_inside_walls,
+)
 from shipsph.boundaries.normal_flux import GammaTable
 from shipsph.integrate import RK4
 from shipsph.neighbours import CellGrid, build_cell_list
-from shipsph.particles import ParticleStore
+from shipsph.particles import GHOST, ParticleStore
 from shipsph.physics import (
     SchemeParams,
     compute_fluid_rates,
@@ -54,6 +61,7 @@ class ModelOptions:
     damping_time: float = 0.0
     damping_rate: float = 0.0
     max_retries: int = 6
+    symmetry_plane: bool = False  # mirror ghosts about y = 0 (half domain, METHOD 2.7)
 
 
 @dataclass
@@ -82,6 +90,9 @@ class Model:
         self.step_count = 0
         self.stats = StepStats()
         self.cells = None
+        self.mirror = MirrorPlane(0.0) if options.symmetry_plane else None
+        self.targets = np.zeros(0, dtype=np.int64)
+        self.ghosts = self.ghost_src = np.zeros(0, dtype=np.int64)
         self._skin_limit2 = (0.5 * options.skin * self.kernel.radius) ** 2
         self._alloc(store.data.shape[1])
         self.last_dt = math.nan
@@ -120,12 +131,19 @@ class Model:
         g = self.gravity(t)
         prm = pack_params(sp, gravity=g)
         grad, lmin = self.grad[:, :n], self.lmin[:n]
-        compute_gradients(state, vol, self.cells, prm, grad, lmin)
+        tg, gh, src = self.targets, self.ghosts, self.ghost_src
+        compute_gradients(state, vol, self.cells, prm, grad, lmin, targets=tg)
+        if gh.size:  # the images' density gradient for pass 2
+            MirrorPlane.mirror_columns(grad, gh, src, flip_rows=(1,))
         drho, gradp, visc, gamma = self.drho[:n], self.gradp[:, :n], self.visc[:, :n], self.gamma[:n]
-        compute_fluid_rates(state, vol, p, grad, self.cells, prm, drho, gradp, visc)
+        compute_fluid_rates(state, vol, p, grad, self.cells, prm, drho, gradp, visc, targets=tg)
         add_wall_terms(state, p, self.cells, prm, self.walls, self.gamma_table, self.wall_options,
-                       drho, gradp, gamma)
+                       drho, gradp, gamma, targets=tg)
+        if gh.size:
+            gamma[gh] = 1.0
         finish_rates(state, gradp, visc, drho, gamma, g, out)
+        if gh.size:  # d(y)/dt = v and dv/dt flip sign: RK4 keeps each ghost its source's image
+            MirrorPlane.mirror_columns(out, gh, src, flip_rows=(1, 4))
 
     def accept_stage(self, state: np.ndarray, start: np.ndarray) -> bool:
         d = state[0:3] - start[0:3]
@@ -133,12 +151,33 @@ class Model:
 
     # -- one step ----------------------------------------------------------------------
     def prepare(self) -> None:
-        """Sort by (cell, id) and build the cell list for the coming step."""
+        """(Re)make the ghosts, sort by (cell, id) and build the cell list for the coming step."""
         st = self.store
+        self.drop_ghosts()
+        if self.mirror is not None:
+            self.mirror.add_ghosts(st, self.grid.search_radius)
         if st.data.shape[1] != self._cap:
             self._alloc(st.data.shape[1])
         perm, self.cells = build_cell_list(self.grid, st.positions, st.ids)
         st.permute(perm)
+        if self.mirror is not None:
+            self.ghosts, self.ghost_src = MirrorPlane.sources(st)
+            self.targets = np.flatnonzero(st.kinds != GHOST)
+        else:
+            self.targets = np.arange(st.n, dtype=np.int64)
+
+    def drop_ghosts(self, derived: bool = False) -> None:
+        """Remove the ghosts (end of a step); ``derived``: compact p, V, gamma, lambda_min too."""
+        if self.ghosts.size == 0:
+            return
+        keep = self.store.kinds != GHOST
+        if derived:
+            n = self.store.n
+            for a in (self.vol, self.p, self.gamma, self.lmin, self.drho):
+                a[: keep.sum()] = a[:n][keep]
+        self.store.keep(keep)
+        self.ghosts = self.ghost_src = np.zeros(0, dtype=np.int64)
+        self.targets = np.arange(self.store.n, dtype=np.int64)
 
     def step(self, dt_max: float = math.inf) -> float:
         """Advance one time step; returns the dt taken."""
@@ -165,6 +204,7 @@ class Model:
         return dt
 
     def end_step(self, dt: float) -> None:
+        self.drop_ghosts()
         o = self.options
         if o.clamp and self.walls.n:
             cell = self.grid.cell_ids(self.store.positions)
@@ -179,6 +219,7 @@ class Model:
         """Recompute p, V, gamma, lambda_min for the current state (for output)."""
         self.prepare()
         self.rates(self.time, self.state, np.empty_like(self.state))
+        self.drop_ghosts(derived=True)
 
     def inside_walls(self) -> int:
         if self.walls.n == 0:

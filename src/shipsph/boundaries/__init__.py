@@ -2,6 +2,7 @@
 
 from shipsph.boundaries.clamp import clamp_to_walls, count_inside_walls
 from shipsph.boundaries.normal_flux import WallOptions, add_wall_terms, flat_wall_gamma, gamma_at
+from shipsph.boundaries.symmetry import MirrorPlane
 from shipsph.boundaries.walls import WallElements, walls_from_mesh
 
 __all__ = [
@@ -13,4 +14,5 @@ __all__ = [
     "flat_wall_gamma",
     "clamp_to_walls",
     "count_inside_walls",
+    "MirrorPlane",
 ]

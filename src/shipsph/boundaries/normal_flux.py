@@ -67,10 +67,13 @@ def _g_of_s(s, mass, inv_ds, omega, dim):
 @device
 def _gamma_element(dim, xi, yi, zi, k, wpos, wn, area, corners, size, dn, s, mass, inv_ds, omega):
     """Contribution of element k to gamma_i - 1, sub-sampled when i is close to it."""
-    if s > 2.0 * size[k]:
+    # The level thresholds carry a relative tolerance: lattice particles sit exactly at
+    # d = dx/2 from elements of size dx/2, and a level chosen by round-off would differ
+    # between mirror-image particles (2e-4 in gamma), breaking symmetric flows.
+    if s > 2.0 * size[k] * (1.0 - 1e-9):
         return dn * _g_of_s(s, mass, inv_ds, omega, dim) * area[k]
     d = max(abs(dn), 0.02 * size[k])
-    lev = int(math.ceil(math.log2(max(2.0 * size[k] / d, 1.0))))
+    lev = int(math.ceil(math.log2(max(2.0 * size[k] / d, 1.0)) - 1e-9))
     lev = min(max(lev, 1), MAX_SUBDIVISION_LEVEL)
     m = 1 << lev
     ax, ay, az = corners[0, k], corners[1, k], corners[2, k]
@@ -102,7 +105,7 @@ def _gamma_element(dim, xi, yi, zi, k, wpos, wn, area, corners, size, dn, s, mas
 
 @parallel
 def _wall_terms(
-    n, data, p, cell, shape, prm, wpos, wn, wvel, area, corners, size, wstart,
+    targets, data, p, cell, shape, prm, wpos, wn, wvel, area, corners, size, wstart,
     mass, inv_ds, omega, use_gamma, vis, gamma_min, drho, gradp, gamma,
 ):
     kid = int(prm[KID])
@@ -110,7 +113,8 @@ def _wall_terms(
     dim = int(prm[DIM])
     gxx, gyy, gzz = prm[GX], prm[GY], prm[GZ]
     nx, ny = shape[0], shape[1]
-    for i in prange(n):
+    for t in prange(targets.size):
+        i = targets[t]
         xi, yi, zi = data[0, i], data[1, i], data[2, i]
         ui, vi, wi, rhoi = data[3, i], data[4, i], data[5, i], data[6, i]
         pi_ = p[i]
@@ -151,15 +155,18 @@ def _wall_terms(
         gamma[i] = min(1.0, max(gamma_min, 1.0 + gam)) if use_gamma else 1.0
 
 
-def add_wall_terms(data, p, cells, prm, walls, table: GammaTable, opts: WallOptions, drho, gradp, gamma, n=None):
-    """Add the wall parts of continuity and grad p; write gamma (ones when R1 is off)."""
+def add_wall_terms(data, p, cells, prm, walls, table: GammaTable, opts: WallOptions, drho, gradp, gamma, n=None,
+                   targets=None):
+    """Add the wall parts of continuity and grad p for ``targets`` (default: the first
+    ``n``); write their gamma (ones when R1 is off)."""
     n = data.shape[1] if n is None else n
+    targets = np.arange(n, dtype=np.int64) if targets is None else targets
     if walls.n == 0:
-        gamma[:n] = 1.0
+        gamma[targets] = 1.0
         return
     vis = np.inf if opts.visibility is None else float(opts.visibility)
     _wall_terms(
-        n, data, p, cells.cell, cells.grid.shape_array, prm, walls.pos, walls.normal, walls.vel,
+        targets, data, p, cells.cell, cells.grid.shape_array, prm, walls.pos, walls.normal, walls.vel,
         walls.area, walls.corners, walls.size, walls.cells.start, table.mass, table.inv_ds,
         table.omega, bool(opts.gamma), vis, float(opts.gamma_min), drho, gradp, gamma,
     )

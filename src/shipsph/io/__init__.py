@@ -1,6 +1,6 @@
 """Output: VTKHDF (or VTU + PVD) particle snapshots, CSV time series, checkpoints, atomic writes."""
 
-from shipsph.io.atomic import atomic_path, write_text_atomic
+from shipsph.files import atomic_path, write_text_atomic
 from shipsph.io.checkpoint import (
     CheckpointError,
     checkpoint_name,

@@ -15,7 +15,7 @@ from pathlib import Path
 import h5py
 import numpy as np
 
-from shipsph.io.atomic import atomic_path
+from shipsph.files import atomic_path
 
 FORMAT = "shipsph-checkpoint"
 VERSION = 1

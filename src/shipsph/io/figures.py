@@ -8,7 +8,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from shipsph.io.atomic import atomic_path  # noqa: E402
+from shipsph.files import atomic_path  # noqa: E402
 
 
 def plot_particles(model, path, title: str = "") -> None:

@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
-from shipsph.io.atomic import write_text_atomic
+from shipsph.files import write_text_atomic
 
 
 class CsvWriter:

@@ -20,7 +20,7 @@ from pathlib import Path
 import h5py
 import numpy as np
 
-from shipsph.io.atomic import atomic_path, write_text_atomic
+from shipsph.files import atomic_path, write_text_atomic
 
 VTK_VERTEX = 1
 

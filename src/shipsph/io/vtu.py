@@ -14,7 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
-from shipsph.io.atomic import atomic_path, write_text_atomic
+from shipsph.files import atomic_path, write_text_atomic
 
 _VTK_TYPES = {np.dtype("float64"): "Float64", np.dtype("float32"): "Float32", np.dtype("int64"): "Int64",
               np.dtype("int32"): "Int32", np.dtype("int8"): "Int8", np.dtype("uint8"): "UInt8"}

@@ -3,10 +3,11 @@
 from shipsph.particles.store import (
     FIELDS,
     FLUID,
+    GHOST,
     KIND_NAMES,
     N_PROGNOSTIC,
     ParticleStore,
     field_index,
 )
 
-__all__ = ["ParticleStore", "FIELDS", "N_PROGNOSTIC", "FLUID", "KIND_NAMES", "field_index"]
+__all__ = ["ParticleStore", "FIELDS", "N_PROGNOSTIC", "FLUID", "GHOST", "KIND_NAMES", "field_index"]

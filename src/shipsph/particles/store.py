@@ -15,7 +15,8 @@ N_PROGNOSTIC = 7
 _INDEX = {name: i for i, name in enumerate(FIELDS)}
 
 FLUID = 0
-KIND_NAMES = {FLUID: "fluid"}
+GHOST = 1  # a neighbour-only image of a fluid particle (symmetry plane; later MPI halos)
+KIND_NAMES = {FLUID: "fluid", GHOST: "ghost"}
 
 
 def field_index(name: str) -> int:

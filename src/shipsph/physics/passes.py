@@ -40,12 +40,13 @@ from shipsph.physics.params import (
 
 
 @parallel
-def _gradients(n, data, vol, cell, start, shape, prm, grad, lmin, bmat):
+def _gradients(targets, data, vol, cell, start, shape, prm, grad, lmin, bmat):
     kid = int(prm[KID])
     inv_h2, kc, r2max = prm[INV_H2], prm[KC], prm[R2]
     dim = int(prm[DIM])
     nx, ny = shape[0], shape[1]
-    for i in prange(n):
+    for t in prange(targets.size):
+        i = targets[t]
         xi, yi, zi, rhoi = data[0, i], data[1, i], data[2, i], data[6, i]
         x0, x1, y0, y1, z0, z1 = cell_window(cell[i], shape)
         bxx = bxy = bxz = byy = byz = bzz = 0.0
@@ -85,12 +86,13 @@ def _gradients(n, data, vol, cell, start, shape, prm, grad, lmin, bmat):
 
 
 @parallel
-def _fluid_rates(n, data, vol, p, grad, cell, start, shape, prm, drho_out, gradp, visc):
+def _fluid_rates(targets, data, vol, p, grad, cell, start, shape, prm, drho_out, gradp, visc):
     kid = int(prm[KID])
     inv_h2, kc, r2max = prm[INV_H2], prm[KC], prm[R2]
     dhc0, ahc0r0 = prm[DELTA_HC0], prm[ALPHA_HC0_RHO0]
     nx, ny = shape[0], shape[1]
-    for i in prange(n):
+    for t in prange(targets.size):
+        i = targets[t]
         xi, yi, zi = data[0, i], data[1, i], data[2, i]
         ui, vi, wi, rhoi = data[3, i], data[4, i], data[5, i], data[6, i]
         pi_ = p[i]
@@ -143,8 +145,15 @@ def _fluid_rates(n, data, vol, p, grad, cell, start, shape, prm, drho_out, gradp
 _NO_MATRIX = np.zeros((6, 0))
 
 
-def compute_gradients(data, vol, cells, prm, grad, lmin, n=None, bmat=None) -> None:
-    """Pass 1 for the first ``n`` particles (all live ones by default).
+def target_indices(n: int, targets=None) -> np.ndarray:
+    """The particles a pass computes: ``targets`` (int64 indices) or the first ``n``.
+    Ghosts (mirror images, later MPI halos) sit among the sorted particles as neighbours
+    only and are left out of ``targets``."""
+    return np.arange(n, dtype=np.int64) if targets is None else targets
+
+
+def compute_gradients(data, vol, cells, prm, grad, lmin, n=None, bmat=None, targets=None) -> None:
+    """Pass 1 for ``targets`` (default: the first ``n`` particles, all by default).
 
     data: (>=7, N) block (x, y, z, u, v, w, rho); vol: (N,) volumes m/rho [m^d];
     cells: CellList of the sorted particles; grad (3, N) and lmin (N,) are written, and
@@ -152,14 +161,15 @@ def compute_gradients(data, vol, cells, prm, grad, lmin, n=None, bmat=None) -> N
     """
     n = data.shape[1] if n is None else n
     bmat = _NO_MATRIX if bmat is None else bmat
-    _gradients(n, data, vol, cells.cell, cells.start, cells.grid.shape_array, prm, grad, lmin, bmat)
+    _gradients(target_indices(n, targets), data, vol, cells.cell, cells.start, cells.grid.shape_array, prm,
+               grad, lmin, bmat)
 
 
-def compute_fluid_rates(data, vol, p, grad, cells, prm, drho, gradp, visc, n=None) -> None:
-    """Pass 2 (particle-particle terms) for the first ``n`` particles."""
+def compute_fluid_rates(data, vol, p, grad, cells, prm, drho, gradp, visc, n=None, targets=None) -> None:
+    """Pass 2 (particle-particle terms) for ``targets`` (default: the first ``n``)."""
     n = data.shape[1] if n is None else n
     _fluid_rates(
-        n, data, vol, p, grad, cells.cell, cells.start, cells.grid.shape_array, prm, drho, gradp, visc
+        target_indices(n, targets), data, vol, p, grad, cells.cell, cells.start, cells.grid.shape_array, prm, drho, gradp, visc
     )
 
 

@@ -1,4 +1,8 @@
-"""Atomic file writes: write to a temporary name in the same folder, then rename."""
+"""Atomic file writes: write to a temporary name in the same folder, then rename.
+
+At the bottom of the layer order so that every layer (geometry writing an STL, io
+writing snapshots and checkpoints) writes files the same way.
+"""
 
 from __future__ import annotations
 
@@ -23,3 +27,8 @@ def atomic_path(path):
 def write_text_atomic(path, text: str) -> None:
     with atomic_path(path) as tmp:
         Path(tmp).write_text(text)
+
+
+def write_bytes_atomic(path, data: bytes) -> None:
+    with atomic_path(path) as tmp:
+        Path(tmp).write_bytes(data)

@@ -1,0 +1,40 @@
+"""Fluid filling: a lattice of spacing dx in a box up to the still-water level, minus the
+inside of every solid body and a clearance layer around it (METHOD.md 1.8, 2.5)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from shipsph.geometry.errors import GeometryError
+from shipsph.geometry.inside import distance_to_mesh, inside_by_rays
+from shipsph.geometry.lattice import lattice_box
+from shipsph.geometry.mesh import TriangleMesh
+
+
+def lattice_rows(lo, dx: float, points: np.ndarray):
+    """(ys, zs, row) of lattice points placed by ``lattice_box`` (first layer at lo + dx/2)."""
+    lo = np.asarray(lo, dtype=float)
+    j = np.rint((points[:, 1] - lo[1]) / dx - 0.5).astype(np.int64)
+    k = np.rint((points[:, 2] - lo[2]) / dx - 0.5).astype(np.int64)
+    ny, nz = int(j.max()) + 1, int(k.max()) + 1
+    ys = lo[1] + dx * (np.arange(ny) + 0.5)
+    zs = lo[2] + dx * (np.arange(nz) + 0.5)
+    return ys, zs, j + ny * k
+
+
+def fill_box_around(lo, hi, dx: float, z_fs: float, solids: tuple[TriangleMesh, ...] = (),
+                    clearance: float = 0.5) -> np.ndarray:
+    """Lattice points (n, 3) of spacing dx in [lo, hi] below z_fs (the first layer dx/2 from
+    each face of the box), outside every closed ``solid`` and at least ``clearance`` dx
+    from its surface."""
+    top = min(z_fs, hi[2])
+    if top - lo[2] < 0.5 * dx:
+        raise GeometryError(f"the still-water level z = {z_fs:g} m leaves no water above the bottom z = {lo[2]:g} m.")
+    pts = lattice_box(lo, [hi[0], hi[1], top], dx, 3)
+    keep = np.ones(len(pts), dtype=bool)
+    for mesh in solids:
+        ys, zs, row = lattice_rows(lo, dx, pts)
+        keep &= ~inside_by_rays(pts, mesh, ys, zs, row)
+        if clearance > 0:
+            keep &= ~(distance_to_mesh(pts, mesh, clearance * dx) < clearance * dx)
+    return pts[keep]
