@@ -185,26 +185,37 @@ def _distances(p, cell_of_point, start, tri_idx, tri, out):
         out[i] = math.sqrt(best)
 
 
+@serial
+def _bin_triangles(tlo, thi, shape, cells, owners, fill):
+    """Cells (flattened) covered by each triangle's box [tlo, thi]; counts when not ``fill``."""
+    m = 0
+    for t in range(tlo.shape[0]):
+        for k in range(tlo[t, 2], thi[t, 2] + 1):
+            for j in range(tlo[t, 1], thi[t, 1] + 1):
+                for i in range(tlo[t, 0], thi[t, 0] + 1):
+                    if fill:
+                        cells[m] = i + shape[0] * (j + shape[1] * k)
+                        owners[m] = t
+                    m += 1
+    return m
+
+
 def distance_to_mesh(points: np.ndarray, mesh: TriangleMesh, max_distance: float) -> np.ndarray:
     """Unsigned distance of each point to the mesh where it is < max_distance (else inf)."""
     tri = np.ascontiguousarray(mesh.corners, dtype=np.float64)
     lo = tri.min(axis=(0, 1)) - max_distance
     hi = tri.max(axis=(0, 1)) + max_distance
-    size = max(max_distance, 1e-300)
+    size = max(max_distance, float((hi - lo).max()) / 256.0)  # at most 256 cells a side
     shape = np.maximum(np.ceil((hi - lo) / size).astype(np.int64), 1)
     # every triangle goes into each cell its bbox (grown by max_distance) touches
     tlo = np.floor((tri.min(axis=1) - max_distance - lo) / size).astype(np.int64).clip(0, shape - 1)
     thi = np.floor((tri.max(axis=1) + max_distance - lo) / size).astype(np.int64).clip(0, shape - 1)
-    cells, owners = [], []
-    for t in range(tri.shape[0]):
-        i, j, k = np.meshgrid(*(np.arange(tlo[t, a], thi[t, a] + 1) for a in range(3)), indexing="ij")
-        c = (i + shape[0] * (j + shape[1] * k)).ravel()
-        cells.append(c)
-        owners.append(np.full(c.size, t))
-    cells = np.concatenate(cells)
-    owners = np.concatenate(owners)
+    none_i, none_f = np.zeros(0, np.int64), np.zeros(0, np.int64)
+    m = _bin_triangles(tlo, thi, shape, none_i, none_f, False)
+    cells, owners = np.empty(m, np.int64), np.empty(m, np.int64)
+    _bin_triangles(tlo, thi, shape, cells, owners, True)
     order = np.argsort(cells, kind="stable")
-    cells, owners = cells[order], owners[order].astype(np.int64)
+    cells, owners = cells[order], owners[order]
     start = np.searchsorted(cells, np.arange(int(np.prod(shape)) + 1)).astype(np.int64)
     ijk = np.floor((points - lo) / size).astype(np.int64)
     ok = np.all((ijk >= 0) & (ijk < shape), axis=1)

@@ -83,6 +83,36 @@ class TriangleMesh:
     def translated(self, offset) -> "TriangleMesh":
         return TriangleMesh(self.vertices + np.asarray(offset, dtype=float), self.faces)
 
+    def scaled(self, factor, about=(0.0, 0.0, 0.0)) -> "TriangleMesh":
+        """Scale by a factor (or three per-axis factors) about a point; a negative
+        product of factors mirrors the mesh, so the faces are re-wound to keep normals outward."""
+        f = np.broadcast_to(np.asarray(factor, dtype=float), (3,))
+        o = np.asarray(about, dtype=float)
+        faces = self.faces[:, ::-1] if np.prod(f) < 0 else self.faces
+        return TriangleMesh((self.vertices - o) * f + o, np.ascontiguousarray(faces))
+
+    def rotated(self, axis: str, degrees: float, about=(0.0, 0.0, 0.0)) -> "TriangleMesh":
+        """Rotate by ``degrees`` about the x, y or z axis through ``about`` (right-handed)."""
+        a = np.deg2rad(degrees)
+        c, s = np.cos(a), np.sin(a)
+        i, j = {"x": (1, 2), "y": (2, 0), "z": (0, 1)}[axis]
+        rot = np.eye(3)
+        rot[i, i], rot[i, j], rot[j, i], rot[j, j] = c, -s, s, c
+        o = np.asarray(about, dtype=float)
+        return TriangleMesh((self.vertices - o) @ rot.T + o, self.faces)
+
+    @property
+    def bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        return self.vertices.min(axis=0), self.vertices.max(axis=0)
+
+    def flipped(self) -> "TriangleMesh":
+        """The same surface with every normal reversed."""
+        return TriangleMesh(self.vertices, np.ascontiguousarray(self.faces[:, ::-1]))
+
+    def total_flux_vector(self) -> np.ndarray:
+        """sum_k n_k S_k (zero for a closed surface)."""
+        return 0.5 * self.cross.sum(axis=0)
+
     @staticmethod
     def concatenate(meshes) -> "TriangleMesh":
         verts, faces, off = [], [], 0
