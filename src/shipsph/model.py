@@ -21,6 +21,9 @@ import numpy as np
 
 from shipsph.boundaries import (
     MirrorPlane,
+    body_forces,
+    wall_pressure,
+    wall_pressure_forces,
     WallElements,
     WallOptions,
     add_wall_terms,
@@ -220,6 +223,27 @@ class Model:
         self.prepare()
         self.rates(self.time, self.state, np.empty_like(self.state))
         self.drop_ghosts(derived=True)
+
+    def body_forces(self, method: str = "pressure") -> np.ndarray:
+        """(n_bodies, 3) force [N] of the fluid on each wall body (0: the tank) now, with a
+        symmetry plane on the simulated half. method: "pressure" (Shepard wall pressure,
+        sum pbar_k n_k S_k) or "exchange" (boundary-integral momentum exchange), METHOD 2.6."""
+        self.prepare()
+        self.rates(self.time, self.state, np.empty_like(self.state))
+        n = self.store.n
+        prm = pack_params(self.scheme, gravity=self.gravity(self.time))
+        vis = self.wall_options.visibility
+        if method == "pressure":
+            # the images stand in for the water beyond the plane: all particles interpolate
+            y = self.walls.pos[1]
+            weight = None if self.mirror is None else (y > 0.0) + 0.5 * (y == 0.0)  # the simulated half only
+            forces = wall_pressure_forces(wall_pressure(self.state, self.p[:n], self.vol[:n], self.cells, prm,
+                                                        self.walls, vis), self.walls, weight)
+        else:
+            forces = body_forces(self.state, self.p[:n], self.vol[:n], self.cells, prm, self.walls, vis,
+                                 self.targets)
+        self.drop_ghosts(derived=True)
+        return forces
 
     def inside_walls(self) -> int:
         if self.walls.n == 0:

@@ -25,6 +25,11 @@ class WallElements:
     size: np.ndarray  # (nk,) longest edge [m]
     dim: int
     cells: CellList | None = field(default=None)
+    body: np.ndarray | None = None  # (nk,) int32: 0 the tank, 1, 2, ... the bodies (forces are per body)
+
+    def __post_init__(self):
+        if self.body is None:
+            self.body = np.zeros(self.area.size, dtype=np.int32)
 
     @property
     def n(self) -> int:
@@ -38,6 +43,23 @@ class WallElements:
             setattr(self, name, np.ascontiguousarray(getattr(self, name)[:, perm]))
         self.area = np.ascontiguousarray(self.area[perm])
         self.size = np.ascontiguousarray(self.size[perm])
+        self.body = np.ascontiguousarray(self.body[perm])
+
+    @property
+    def n_bodies(self) -> int:
+        return int(self.body.max()) + 1 if self.n else 1
+
+    def subset(self, mask: np.ndarray) -> "WallElements":
+        """The elements where ``mask`` holds (e.g. dropping those behind a symmetry plane)."""
+        return WallElements(self.pos[:, mask], self.normal[:, mask], self.area[mask], self.vel[:, mask],
+                            self.corners[:, mask], self.size[mask], self.dim, body=self.body[mask])
+
+    @staticmethod
+    def concatenate(parts) -> "WallElements":
+        parts = list(parts)
+        cat = lambda name, axis: np.ascontiguousarray(np.concatenate([getattr(p, name) for p in parts], axis=axis))  # noqa: E731
+        return WallElements(cat("pos", 1), cat("normal", 1), cat("area", 0), cat("vel", 1), cat("corners", 1),
+                            cat("size", 0), parts[0].dim, body=cat("body", 0))
 
     @classmethod
     def empty(cls, dim: int) -> "WallElements":
@@ -49,7 +71,8 @@ class WallElements:
         return (self.normal * self.area).sum(axis=1)
 
 
-def walls_from_mesh(mesh, max_edge: float, fluid_inside: bool = True, velocity=(0.0, 0.0, 0.0)) -> WallElements:
+def walls_from_mesh(mesh, max_edge: float, fluid_inside: bool = True, velocity=(0.0, 0.0, 0.0),
+                    body: int = 0) -> WallElements:
     """Refine ``mesh`` to edges <= max_edge (METHOD 2.5: dx/2) and make wall elements.
 
     fluid_inside: True for a tank (the mesh normals already point out of the water),
@@ -72,4 +95,5 @@ def walls_from_mesh(mesh, max_edge: float, fluid_inside: bool = True, velocity=(
         corners=np.ascontiguousarray(c9.reshape(nf, 9).T),
         size=np.ascontiguousarray(fine.longest_edges),
         dim=mesh.dim,
+        body=np.full(nf, body, dtype=np.int32),
     )

@@ -9,6 +9,7 @@ import numpy as np
 
 from shipsph.backend import set_threads
 from shipsph.boundaries import WallOptions, walls_from_mesh
+from shipsph.boundaries.packing import pack_particles
 from shipsph.config import Config, ConfigError
 from shipsph.kernels import make_kernel
 from shipsph.model import Model, ModelOptions
@@ -30,8 +31,9 @@ class Fluid:
 
 
 def build_model(cfg: Config, *, dim: int, dx: float, fluid: Fluid, tank_mesh, domain_lo, domain_hi,
-                u_ref: float) -> Model:
-    """Assemble the model. u_ref [m/s]: reference velocity, c0 = numerics.c0_factor * u_ref."""
+                u_ref: float, walls=None, symmetry_plane: bool = False) -> Model:
+    """Assemble the model. u_ref [m/s]: reference velocity, c0 = numerics.c0_factor * u_ref;
+    ``walls`` (WallElements) replaces the elements made from ``tank_mesh``."""
     nc = cfg.numerics
     set_threads(nc.threads or None)
     kernel = make_kernel(nc.kernel, nc.h_over_dx * dx, dim)
@@ -41,15 +43,21 @@ def build_model(cfg: Config, *, dim: int, dx: float, fluid: Fluid, tank_mesh, do
     if len(pos) == 0:
         raise ConfigError(f"case {cfg.case}: the fluid region holds no particles at dx = {dx:g} m; it is thinner "
                           "than half a particle spacing. Enlarge the water (geometry) or refine the resolution.")
+    if walls is None and tank_mesh is not None:
+        walls = walls_from_mesh(tank_mesh, 0.5 * dx, fluid_inside=True)
+    grid = CellGrid.covering(domain_lo, domain_hi, kernel.radius * (1.0 + nc.skin), dim, reach=2)
+    if cfg.startup.pack_iterations and walls is not None:
+        walls.sort_into(grid)
+        pos, _ = pack_particles(pos, dx, scheme, walls, grid, fluid.z_fs, symmetry=symmetry_plane,
+                                iterations=cfg.startup.pack_iterations, visibility=0.5 * dx)
     rho = hydrostatic_density(pos[:, 2], fluid.z_fs, G, c0, RHO0)
     store = ParticleStore(len(pos))
     vel = 0.0 if fluid.velocities is None else fluid.velocities
     store.add(pos, vel, rho, rho * dx**dim)
-    walls = walls_from_mesh(tank_mesh, 0.5 * dx, fluid_inside=True) if tank_mesh is not None else None
-    grid = CellGrid.covering(domain_lo, domain_hi, kernel.radius * (1.0 + nc.skin), dim, reach=2)
     su = cfg.startup
     options = ModelOptions(dx=dx, cfl=nc.cfl, skin=nc.skin, clamp=nc.clamp, clamp_distance=nc.clamp_distance,
-                           ramp_time=su.ramp_time, damping_time=su.damping_time, damping_rate=su.damping_rate)
+                           ramp_time=su.ramp_time, damping_time=su.damping_time, damping_rate=su.damping_rate,
+                           symmetry_plane=symmetry_plane)
     return Model(store, scheme, walls, WallOptions(gamma=nc.gamma), grid, options)
 
 

@@ -1,0 +1,119 @@
+"""Forces on bodies (METHOD.md 2.6), two ways.
+
+``wall_pressure_forces`` (the default): the wall pressure at every element is the
+Shepard interpolation over the particles in its support,
+
+    pbar_k = sum_i (p_i + rho_i g.(r_k - r_i)) W_ik V_i / sum_i W_ik V_i,
+    F_b    = sum_{k in b} pbar_k n_k S_k                       (n_k into the body)
+
+exact for hydrostatics next to flat walls and robust to the kernel deficit at the free
+surface and in corners (elements with no particle in reach are dry: pbar = 0).
+
+``body_forces``: the momentum exchange of the boundary integral,
+
+    F_b = sum_i V_i sum_{k in b} (p_k + p_i) W_ik S_k n_k,
+
+the opposite of the wall part of the fluid momentum in the seed's formulation. METHOD
+2.6 writes it with a factor 1/gamma_i "with R1"; that factor overestimates a flat-wall
+force by 2 ln 2 = 1.39 (sum_i V_i W_ik / gamma_i = int_0^inf w(d) / gamma(d) dd = ln 2
+instead of 1/2 for the Gaussian) because with R1 the fluid-fluid terms no longer cancel
+in pairs, so the wall part alone is not the force on the wall. It is left out here.
+Both gathers write per element / per particle and sum in a fixed order: deterministic.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from shipsph.backend import parallel, prange
+from shipsph.kernels import kernel_wf
+from shipsph.neighbours.window import cell_window
+from shipsph.physics.params import C0, GX, GY, GZ, INV_H2, KC, KID, R2
+
+
+@parallel
+def _body_forces(targets, data, p, vol, cell, shape, prm, wpos, wn, wvel, area, body, wstart, vis, out):
+    kid = int(prm[KID])
+    inv_h2, kc, r2max, c0 = prm[INV_H2], prm[KC], prm[R2], prm[C0]
+    gxx, gyy, gzz = prm[GX], prm[GY], prm[GZ]
+    nx, ny = shape[0], shape[1]
+    for t in prange(targets.size):
+        i = targets[t]
+        xi, yi, zi = data[0, i], data[1, i], data[2, i]
+        ui, vi, wi, rhoi = data[3, i], data[4, i], data[5, i], data[6, i]
+        pi_ = p[i]
+        s = vol[i]
+        x0, x1, y0, y1, z0, z1 = cell_window(cell[i], shape)
+        for jz in range(z0, z1):
+            for jy in range(y0, y1):
+                row = nx * (jy + ny * jz)
+                for k in range(wstart[row + x0], wstart[row + x1 + 1]):
+                    rx, ry, rz = wpos[0, k] - xi, wpos[1, k] - yi, wpos[2, k] - zi
+                    r2 = rx * rx + ry * ry + rz * rz
+                    nkx, nky, nkz = wn[0, k], wn[1, k], wn[2, k]
+                    if r2 >= r2max or rx * nkx + ry * nky + rz * nkz < -vis:
+                        continue
+                    w, f = kernel_wf(kid, r2, inv_h2, kc)
+                    un = (ui - wvel[0, k]) * nkx + (vi - wvel[1, k]) * nky + (wi - wvel[2, k]) * nkz
+                    pk = pi_ + rhoi * c0 * un + rhoi * (gxx * rx + gyy * ry + gzz * rz)
+                    c = s * (pk + pi_) * w * area[k]
+                    b = body[k]
+                    out[t, b, 0] += c * nkx
+                    out[t, b, 1] += c * nky
+                    out[t, b, 2] += c * nkz
+
+
+def body_forces(data, p, vol, cells, prm, walls, visibility: float | None, targets) -> np.ndarray:
+    """(n_bodies, 3) momentum-exchange force [N] on every body (body 0 is the tank)."""
+    nb = walls.n_bodies
+    out = np.zeros((targets.size, nb, 3))
+    if walls.n:
+        vis = np.inf if visibility is None else float(visibility)
+        _body_forces(targets, data, p, vol, cells.cell, cells.grid.shape_array, prm, walls.pos, walls.normal,
+                     walls.vel, walls.area, walls.body, walls.cells.start, vis, out)
+    return out.sum(axis=0)
+
+
+@parallel
+def _element_pressure(data, p, vol, pstart, shape, prm, wpos, wn, wcell, vis, out):
+    kid = int(prm[KID])
+    inv_h2, kc, r2max = prm[INV_H2], prm[KC], prm[R2]
+    gxx, gyy, gzz = prm[GX], prm[GY], prm[GZ]
+    nx, ny = shape[0], shape[1]
+    for k in prange(wpos.shape[1]):
+        xk, yk, zk = wpos[0, k], wpos[1, k], wpos[2, k]
+        x0, x1, y0, y1, z0, z1 = cell_window(wcell[k], shape)
+        num = den = 0.0
+        for jz in range(z0, z1):
+            for jy in range(y0, y1):
+                row = nx * (jy + ny * jz)
+                for j in range(pstart[row + x0], pstart[row + x1 + 1]):
+                    rx, ry, rz = xk - data[0, j], yk - data[1, j], zk - data[2, j]
+                    r2 = rx * rx + ry * ry + rz * rz
+                    if r2 >= r2max or rx * wn[0, k] + ry * wn[1, k] + rz * wn[2, k] < -vis:
+                        continue
+                    w, f = kernel_wf(kid, r2, inv_h2, kc)
+                    wv = w * vol[j]
+                    num += (p[j] + data[6, j] * (gxx * rx + gyy * ry + gzz * rz)) * wv
+                    den += wv
+        out[k] = num / den if den > 0.0 else 0.0
+
+
+def wall_pressure(data, p, vol, cells, prm, walls, visibility: float | None) -> np.ndarray:
+    """Shepard-interpolated pressure pbar_k [Pa] at every wall element (0 where dry)."""
+    out = np.zeros(walls.n)
+    if walls.n:
+        vis = np.inf if visibility is None else float(visibility)
+        _element_pressure(data, p, vol, cells.start, cells.grid.shape_array, prm, walls.pos, walls.normal,
+                          walls.cells.cell, vis, out)
+    return out
+
+
+def wall_pressure_forces(pbar: np.ndarray, walls, weight=None) -> np.ndarray:
+    """(n_bodies, 3): F_b = sum_{k in b} w_k pbar_k n_k S_k (w_k = 1 by default; a half
+    domain counts the elements beyond its symmetry plane with w_k = 0)."""
+    f = walls.normal * (pbar * walls.area * (1.0 if weight is None else weight))
+    out = np.zeros((walls.n_bodies, 3))
+    for b in range(walls.n_bodies):
+        out[b] = f[:, walls.body == b].sum(axis=1)
+    return out

@@ -1,0 +1,95 @@
+"""Particle packing near walls (Colagrossi, Bouscasse, Antuono & Marrone 2012, CPC 183:1641).
+
+A Cartesian lattice cut by a curved hull is not a consistent SPH distribution: the
+zeroth-order consistency vector
+
+    E_i = sum_j grad W_ij V_j + sum_k n_k W_ik S_k            (fluid + boundary integral)
+
+which vanishes for a well-packed distribution, reaches O(0.05/dx) next to the hull. With
+the symmetric pressure gradient this is a force 2 p_i E_i: half of rho g near a Wigley
+bilge at T/dx = 4, and it sets still water in motion. Packing moves the particles down
+the gradient of |E|^2 by a damped shift r_i <- r_i - beta dx^2 E_i until E is small,
+before the run starts. The free surface is kept flat and neutral by a mirror image of the
+water above the still level (so the surface layer feels no truncation); a symmetry plane
+y = 0 is mirrored the same way; the wall clamp keeps particles out of the walls.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from shipsph.boundaries.clamp import clamp_to_walls
+from shipsph.boundaries.normal_flux import GammaTable, WallOptions, add_wall_terms
+from shipsph.neighbours import build_cell_list
+from shipsph.physics import compute_fluid_rates, pack_params
+
+
+def _with_images(pos: np.ndarray, band: float, z_fs: float, symmetry: bool) -> np.ndarray:
+    """pos (3, n) followed by its mirror images about y = 0 and z = z_fs within ``band``."""
+    parts = [pos]
+    if symmetry:
+        near = pos[:, pos[1] < band].copy()
+        near[1] = -near[1]
+        parts.append(near)
+    allp = np.concatenate(parts, axis=1)
+    top = allp[:, allp[2] > z_fs - band].copy()
+    top[2] = 2.0 * z_fs - top[2]
+    return np.concatenate([allp, top], axis=1)
+
+
+def consistency_vectors(pos: np.ndarray, vol: float, scheme, walls, grid, z_fs: float, symmetry: bool,
+                        table: GammaTable | None = None, visibility: float | None = None) -> np.ndarray:
+    """E_i (3, n) [1/m] for particles at ``pos`` (3, n), all with volume ``vol``."""
+    n = pos.shape[1]
+    full = _with_images(pos, grid.search_radius, z_fs, symmetry)
+    m = full.shape[1]
+    ids = np.arange(m, dtype=np.int64)
+    perm, cells = build_cell_list(grid, full, ids)
+    data = np.zeros((7, m))
+    data[0:3] = full[:, perm]
+    data[6] = scheme.rho0
+    inv = np.empty(m, dtype=np.int64)
+    inv[perm] = np.arange(m)
+    targets = np.sort(inv[:n])
+    prm = pack_params(scheme, gravity=np.zeros(3))
+    ones, volume = np.ones(m), np.full(m, vol)
+    grad = np.zeros((3, m))
+    drho, gp, visc = np.zeros(m), np.zeros((3, m)), np.zeros((3, m))
+    compute_fluid_rates(data, volume, ones, grad, cells, prm, drho, gp, visc, targets=targets)
+    if walls.n:
+        add_wall_terms(data, ones, cells, prm, walls, table or GammaTable(scheme.kernel),
+                       WallOptions(gamma=False, visibility=visibility), drho, gp, np.ones(m), targets=targets)
+    return 0.5 * gp[:, inv[:n]]  # p_j + p_i = 2
+
+
+def pack_particles(pos: np.ndarray, dx: float, scheme, walls, grid, z_fs: float, symmetry: bool = False,
+                   iterations: int = 100, beta: float = 0.5, visibility: float | None = None,
+                   movable=None) -> tuple[np.ndarray, list[float]]:
+    """Relax ``pos`` (n, 3); returns the new positions and the history of max |E| dx.
+
+    movable: optional mask of the particles allowed to move (default: all)."""
+    p = np.ascontiguousarray(pos.T, dtype=float)
+    vol = dx ** scheme.dim
+    table = GammaTable(scheme.kernel)
+    history = []
+    mov = np.ones(p.shape[1], dtype=bool) if movable is None else np.asarray(movable)
+    for _ in range(iterations + 1):
+        E = consistency_vectors(p, vol, scheme, walls, grid, z_fs, symmetry, table, visibility)
+        history.append(float(np.abs(E[:, mov]).max() * dx) if mov.any() else 0.0)
+        if len(history) > iterations:
+            break
+        step = -beta * dx * dx * E
+        np.clip(step, -0.1 * dx, 0.1 * dx, out=step)  # no particle jumps more than dx/10 per sweep
+        step[:, ~mov] = 0.0
+        if scheme.dim == 2:
+            step[1] = 0.0
+        p += step
+        np.minimum(p[2], z_fs - 0.5 * dx, out=p[2])  # the free surface stays where it was
+        if symmetry:
+            np.maximum(p[1], 0.25 * dx, out=p[1])
+        if walls.n:
+            data = np.zeros((8, p.shape[1]))
+            data[0:3] = p
+            clamp_to_walls(data, grid.cell_ids(p), grid, walls, 0.25 * dx, 0.5 * dx)
+            p = np.ascontiguousarray(data[0:3])
+    return p.T.copy(), history

@@ -1,0 +1,137 @@
+"""A fixed hull piercing still water in a towing tank (issue: geometry; METHOD.md 2.5-2.7).
+
+The hull is the Wigley generator or any closed STL/OBJ surface, scaled to ``length`` and
+floated at ``draft``; the tank is a box around it; with ``symmetry`` (the default for
+symmetric hulls) only y >= 0 is simulated, with mirror ghosts on the centre plane. The
+vertical force on the hull must equal rho g times the displaced volume.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from shipsph.boundaries import WallElements, walls_from_mesh
+from shipsph.cases.common import G, RHO0, Fluid, build_model, hydrostatic_error, time_unit
+from shipsph.config import Config, ConfigError, NumericsConfig, RunConfig, StartupConfig, spec
+from shipsph.diagnostics import column_top
+from shipsph.geometry import (
+    GeometryError,
+    box_tank,
+    check_units,
+    distance_to_mesh,
+    fill_box_around,
+    particulars,
+    place_hull,
+    read_mesh,
+    require_inside_tank,
+    require_watertight,
+    scale_to_length,
+    wigley_hull,
+    winding_number,
+)
+from shipsph.simulation import Simulation
+
+
+@dataclass(frozen=True)
+class HullGeometry:
+    hull: str = spec("wigley", "'wigley' (generated) or the path of a closed STL/OBJ hull (x along the ship, z up)")
+    length: float = spec(1.0, "hull length the mesh is scaled to along x (0: keep the file's size, in metres)", "m", ge=0.0)
+    beam: float = spec(0.1, "Wigley beam B", "m", gt=0.0)
+    draft: float = spec(0.0625, "draft T, from the lowest point of the hull", "m", gt=0.0)
+    freeboard: float = spec(0.04, "Wigley freeboard above the waterline", "m", gt=0.0)
+    depth: float = spec(2.0, "water depth", "T", gt=1.0)
+    tank_length: float = spec(1.6, "tank length (the hull in the middle)", "L", gt=1.0)
+    tank_half_width: float = spec(0.2, "tank half width", "L", gt=0.0)
+    draft_over_dx: int = spec(6, "resolution T/dx", ge=3)
+    symmetry: bool = spec(True, "simulate y >= 0 with a symmetry plane (mirror ghosts) at y = 0")
+
+
+def _hull_mesh(g: HullGeometry, dx: float):
+    if g.hull == "wigley":
+        nx = max(40, int(math.ceil(g.length / dx)))
+        nz = max(8, int(math.ceil(2 * g.draft / dx)))
+        return wigley_hull(g.length if g.length > 0 else 1.0, g.beam, g.draft, g.freeboard, nx=nx, nz=nz), "wigley"
+    path = Path(g.hull)
+    try:
+        mesh = read_mesh(path)
+    except GeometryError as exc:
+        raise ConfigError(f"geometry.hull = {g.hull!r}: {exc}") from None
+    return mesh, str(path)
+
+
+def build_hullstatic(cfg: Config) -> Simulation:
+    g = cfg.geometry
+    T = g.draft
+    dx = T / g.draft_over_dx
+    H = g.depth * T
+    mesh, name = _hull_mesh(g, dx)
+    try:
+        require_watertight(mesh, name)
+        if g.length > 0:
+            mesh = scale_to_length(mesh, g.length)
+        L = float(np.ptp(mesh.vertices[:, 0]))
+        # whole numbers of particle spacings, so that the lattice meets every tank wall at dx/2
+        Lt = dx * round(g.tank_length * L / dx)
+        hw = dx * round(g.tank_half_width * L / dx)
+        if g.length == 0:
+            check_units(L, Lt / g.tank_length, name)
+        hull = place_hull(mesh, T, waterline_z=H, x_centre=0.5 * Lt, name=name)
+        require_inside_tank(hull, [0.0, -hw, 0.0], [Lt, hw, np.inf], name, clearance=dx)
+    except GeometryError as exc:
+        raise ConfigError(f"geometry.hull: {exc}") from None
+    wall_h = float(hull.bounds[1][2])
+    lo_y = 0.0 if g.symmetry else -hw
+    pos = fill_box_around([0.0, lo_y, 0.0], [Lt, hw, wall_h], dx, H, (hull,))
+    tank = box_tank(Lt, 2 * hw, wall_h, 0.5 * dx).translated([0.0, -hw, 0.0])
+    walls = WallElements.concatenate([walls_from_mesh(tank, 0.5 * dx, fluid_inside=True, body=0),
+                                      walls_from_mesh(hull, 0.5 * dx, fluid_inside=False, body=1)])
+    radius = cfg.numerics.h_over_dx * dx * (3.0 if cfg.numerics.kernel == "gaussian" else 2.0)
+    if g.symmetry:  # elements beyond the support of every particle with y > 0 are dead weight
+        walls = walls.subset(walls.pos[1] > -radius * (1.0 + cfg.numerics.skin))
+    model = build_model(cfg, dim=3, dx=dx, fluid=Fluid(pos, H), tank_mesh=None, domain_lo=[0.0, lo_y, 0.0],
+                        domain_hi=[Lt, hw, wall_h], u_ref=math.sqrt(G * H), walls=walls,
+                        symmetry_plane=g.symmetry)
+    volume = particulars(hull, T, baseline=H - T).volume
+    share = 0.5 if g.symmetry else 1.0
+    buoyancy = RHO0 * G * volume * share
+    forces = {}
+
+    def force(m, axis):
+        if m.time not in forces:
+            forces.clear()
+            forces[m.time] = m.body_forces()[1]
+        return float(forces[m.time][axis])
+
+    def inside_hull(m):
+        pts = m.store.positions.T
+        near = np.isfinite(distance_to_mesh(pts, hull, m.kernel.radius))
+        return int(np.sum(winding_number(pts[near], hull) > 0.5)) if near.any() else 0
+
+    probes = {
+        "fx_hull": lambda m: force(m, 0),
+        "fz_hull": lambda m: force(m, 2),
+        "fz_over_buoyancy": lambda m: force(m, 2) / buoyancy,
+        "inside_hull": inside_hull,
+        "p_err_rms": lambda m: hydrostatic_error(m, H, H)[0],
+        "p_err_max": lambda m: hydrostatic_error(m, H, H)[1],
+        "surface_z": lambda m: column_top(m.store, 0.02 * Lt, 0.1 * Lt, dx),
+    }
+    sim = Simulation(model, cfg, probes)
+    sim.hull, sim.buoyancy, sim.displaced_volume = hull, buoyancy, volume * share
+    return sim
+
+
+def _defaults() -> Config:
+    t = time_unit(2.0 * 0.0625)
+    return Config("hullstatic", HullGeometry(), NumericsConfig(), StartupConfig(pack_iterations=60),
+                  run=RunConfig(t_end=15 * t, output_interval=0.5 * t, snapshot_every=10))
+
+
+CASES = {
+    "hullstatic": (build_hullstatic, _defaults,
+                   "a fixed Wigley (or STL) hull in still water, half tank with a symmetry plane: buoyancy"),
+}
