@@ -63,6 +63,8 @@ class RunConfig:
     checkpoint_every: int = spec(0, "write a checkpoint every this many steps (0: off)", ge=0)
     checkpoint_interval: float = spec(1800.0, "write a checkpoint every this much wall-clock time (0: off); one is also written at the end and on SIGINT/SIGTERM", "s", ge=0.0)
     checkpoints_kept: int = spec(2, "number of newest checkpoints kept in OUT/checkpoints", ge=1)
+    balance_every: int = spec(50, "MPI: call the diffusive load balancer every this many steps (0: never)", ge=0)
+    balance_threshold: float = spec(0.1, "MPI: rebalance when a rank's load exceeds the mean by this fraction", gt=0.0)
 
 
 @dataclass(frozen=True)

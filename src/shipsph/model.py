@@ -33,7 +33,9 @@ from shipsph.boundaries import (
 from shipsph.boundaries.normal_flux import GammaTable
 from shipsph.integrate import RK4
 from shipsph.neighbours import CellGrid, build_cell_list
-from shipsph.particles import GHOST, ParticleStore
+from shipsph.parallel import SerialComm, Slabs
+from shipsph.parallel.halo import DistributedParticles
+from shipsph.particles import FLUID, GHOST, ParticleStore
 from shipsph.physics import (
     SchemeParams,
     compute_fluid_rates,
@@ -97,8 +99,56 @@ class Model:
         self.targets = np.zeros(0, dtype=np.int64)
         self.ghosts = self.ghost_src = np.zeros(0, dtype=np.int64)
         self._skin_limit2 = (0.5 * options.skin * self.kernel.radius) ** 2
+        self.comm = SerialComm()
+        self.domain: DistributedParticles | None = None
+        self.balance_threshold = 0.1
+        self.balance_every = 0
+        self.balance_seconds = 0.0
         self._alloc(store.data.shape[1])
         self.last_dt = math.nan
+
+    # -- distribution over MPI ranks ---------------------------------------------------
+    def distribute(self, comm, balance_every: int = 0, threshold: float = 0.1) -> None:
+        """Keep this rank's slab of a model every rank built whole (METHOD 8.1). Slabs start
+        balanced by particle count; ``balance_every`` > 0 runs the diffusive balancer."""
+        self.comm = comm
+        self.balance_every, self.balance_threshold = balance_every, threshold
+        if comm.size == 1:
+            self.domain = None
+            return
+        nx = self.grid.shape[0]
+        ix = self.grid.cell_coords(self.store.positions)[0]
+        slabs = Slabs(nx, comm.size, comm.rank, self.grid.reach).balanced(np.bincount(ix, minlength=nx))
+        self.store.keep(slabs.owner(ix) == comm.rank)
+        self.domain = DistributedParticles(comm, slabs)
+
+    def plane_histogram(self) -> np.ndarray:
+        """Owned particles per x cell plane, summed over the ranks."""
+        nx = self.grid.shape[0]
+        local = np.bincount(self.grid.cell_coords(self.store.positions)[0], minlength=nx)
+        return self.comm.allreduce(local, "sum")
+
+    def balance(self) -> None:
+        """One call of the diffusive load balancer; particles move at the next migration."""
+        import time
+
+        t0 = time.perf_counter()
+        d = self.domain
+        d.slabs = d.slabs.diffused(self.plane_histogram(), self.balance_threshold)
+        self.balance_seconds += time.perf_counter() - t0
+
+    def gather(self, root: int = 0):
+        """(data, gid, kind) of all owned particles, sorted by global id, on ``root``."""
+        st = self.store
+        own = np.flatnonzero(st.kinds == FLUID) if self.domain is not None else np.arange(st.n)
+        parts = self.comm.gather(st.columns(own), root=root)
+        if parts is None:
+            return None
+        data = np.concatenate([p[0] for p in parts], axis=1)
+        gid = np.concatenate([p[1] for p in parts])
+        kind = np.concatenate([p[2] for p in parts])
+        order = np.argsort(gid, kind="stable")
+        return data[:, order], gid[order], kind[order]
 
     # -- work arrays -------------------------------------------------------------------
     def _alloc(self, cap: int) -> None:
@@ -125,38 +175,56 @@ class Model:
         return g
 
     def rates(self, t: float, state: np.ndarray, out: np.ndarray) -> None:
-        n = self.store.n
+        """d(state)/dt into ``out``. ``state`` is the store's own block (RK4 updates it in
+        place). The compiled passes get the full-capacity arrays (store.data, grad, gradp,
+        visc) and the target indices: a view [:, :n] is C-contiguous only when n equals the
+        capacity, and numba compiles another specialisation for each memory layout, whose
+        vectorised sums round differently; fixed layouts keep the result independent of
+        capacity, and hence of the number of MPI ranks."""
+        st = self.store
+        n = st.n
+        if state.base is not st.data and state is not st.data:
+            raise ValueError("Model.rates evaluates the store's own state (the integrator updates it in place)")
         sp = self.scheme
-        rho = state[6]
+        data = st.data
+        rho = data[6, :n]
         vol, p = self.vol[:n], self.p[:n]
-        np.divide(self.store.data[7, :n], rho, out=vol)
+        np.divide(data[7, :n], rho, out=vol)
         pressure_from_density(rho, sp.c0, sp.rho0, out=p)
         g = self.gravity(t)
         prm = pack_params(sp, gravity=g)
-        grad, lmin = self.grad[:, :n], self.lmin[:n]
+        lmin = self.lmin[:n]
         tg, gh, src = self.targets, self.ghosts, self.ghost_src
-        compute_gradients(state, vol, self.cells, prm, grad, lmin, targets=tg)
+        compute_gradients(data, vol, self.cells, prm, self.grad, lmin, targets=tg)
+        if self.domain is not None:  # the halos' density gradient from their owners
+            self.domain.refresh(self.grad[:, :n])
         if gh.size:  # the images' density gradient for pass 2
-            MirrorPlane.mirror_columns(grad, gh, src, flip_rows=(1,))
-        drho, gradp, visc, gamma = self.drho[:n], self.gradp[:, :n], self.visc[:, :n], self.gamma[:n]
-        compute_fluid_rates(state, vol, p, grad, self.cells, prm, drho, gradp, visc, targets=tg)
-        add_wall_terms(state, p, self.cells, prm, self.walls, self.gamma_table, self.wall_options,
-                       drho, gradp, gamma, targets=tg)
+            MirrorPlane.mirror_columns(self.grad, gh, src, flip_rows=(1,))
+        drho, gamma = self.drho[:n], self.gamma[:n]
+        compute_fluid_rates(data, vol, p, self.grad, self.cells, prm, drho, self.gradp, self.visc, targets=tg)
+        add_wall_terms(data, p, self.cells, prm, self.walls, self.gamma_table, self.wall_options,
+                       drho, self.gradp, gamma, targets=tg)
         if gh.size:
             gamma[gh] = 1.0
-        finish_rates(state, gradp, visc, drho, gamma, g, out)
+        finish_rates(data[:7, :n], self.gradp[:, :n], self.visc[:, :n], drho, gamma, g, out)
+        if self.domain is not None:  # the halos advance with their owners' rates
+            self.domain.refresh(out)
         if gh.size:  # d(y)/dt = v and dv/dt flip sign: RK4 keeps each ghost its source's image
             MirrorPlane.mirror_columns(out, gh, src, flip_rows=(1, 4))
 
     def accept_stage(self, state: np.ndarray, start: np.ndarray) -> bool:
         d = state[0:3] - start[0:3]
-        return bool(np.max(np.einsum("kn,kn->n", d, d), initial=0.0) <= self._skin_limit2)
+        ok = bool(np.max(np.einsum("kn,kn->n", d, d), initial=0.0) <= self._skin_limit2)
+        return bool(self.comm.allreduce(int(ok), "min")) if self.domain is not None else ok
 
     # -- one step ----------------------------------------------------------------------
     def prepare(self) -> None:
         """(Re)make the ghosts, sort by (cell, id) and build the cell list for the coming step."""
         st = self.store
         self.drop_ghosts()
+        if self.domain is not None:
+            self.domain.migrate(st, self.grid)
+            self.domain.make_halos(st, self.grid)
         if self.mirror is not None:
             self.mirror.add_ghosts(st, self.grid.search_radius)
         if st.data.shape[1] != self._cap:
@@ -165,15 +233,19 @@ class Model:
         st.permute(perm)
         if self.mirror is not None:
             self.ghosts, self.ghost_src = MirrorPlane.sources(st)
-            self.targets = np.flatnonzero(st.kinds != GHOST)
+        if self.mirror is not None or self.domain is not None:
+            self.targets = np.flatnonzero(st.kinds == FLUID)
         else:
             self.targets = np.arange(st.n, dtype=np.int64)
+        if self.domain is not None:
+            self.domain.build_maps(st, self.grid)
 
     def drop_ghosts(self, derived: bool = False) -> None:
-        """Remove the ghosts (end of a step); ``derived``: compact p, V, gamma, lambda_min too."""
-        if self.ghosts.size == 0:
+        """Remove the ghosts and halos (end of a step); ``derived``: compact p, V, gamma,
+        lambda_min too."""
+        if self.targets.size == self.store.n:
             return
-        keep = self.store.kinds != GHOST
+        keep = self.store.kinds == FLUID
         if derived:
             n = self.store.n
             for a in (self.vol, self.p, self.gamma, self.lmin, self.drho):
@@ -190,6 +262,8 @@ class Model:
         o = self.options
         dt = min(dt_max, time_step(self.kernel.h_ref, self.scheme.c0, o.cfl, self.scheme.alpha,
                                    self.scheme.dim, k1[3:6]))
+        if self.domain is not None:
+            dt = self.comm.allreduce(dt, "min")
         for _ in range(o.max_retries + 1):
             if self.integrator.step(self, self.time, dt, k1=k1):
                 break
@@ -208,11 +282,13 @@ class Model:
 
     def end_step(self, dt: float) -> None:
         self.drop_ghosts()
+        if self.domain is not None and self.balance_every and self.step_count % self.balance_every == 0:
+            self.balance()
         o = self.options
         if o.clamp and self.walls.n:
             cell = self.grid.cell_ids(self.store.positions)
             self.stats.clamp_events += clamp_to_walls(
-                self.store.live, cell, self.grid, self.walls, o.clamp_distance * o.dx, 0.5 * o.dx
+                self.store.data, cell, self.grid, self.walls, o.clamp_distance * o.dx, 0.5 * o.dx, n=self.store.n
             )
         if o.damping_rate > 0.0 and self.time < o.damping_time:
             self.store.velocities[...] *= max(0.0, 1.0 - o.damping_rate * dt)
@@ -237,10 +313,10 @@ class Model:
             # the images stand in for the water beyond the plane: all particles interpolate
             y = self.walls.pos[1]
             weight = None if self.mirror is None else (y > 0.0) + 0.5 * (y == 0.0)  # the simulated half only
-            forces = wall_pressure_forces(wall_pressure(self.state, self.p[:n], self.vol[:n], self.cells, prm,
+            forces = wall_pressure_forces(wall_pressure(self.store.data, self.p[:n], self.vol[:n], self.cells, prm,
                                                         self.walls, vis), self.walls, weight)
         else:
-            forces = body_forces(self.state, self.p[:n], self.vol[:n], self.cells, prm, self.walls, vis,
+            forces = body_forces(self.store.data, self.p[:n], self.vol[:n], self.cells, prm, self.walls, vis,
                                  self.targets)
         self.drop_ghosts(derived=True)
         return forces

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import os
 from dataclasses import dataclass
 
 import numpy as np
@@ -14,6 +15,7 @@ from shipsph.config import Config, ConfigError
 from shipsph.kernels import make_kernel
 from shipsph.model import Model, ModelOptions
 from shipsph.neighbours import CellGrid
+from shipsph.parallel import get_comm
 from shipsph.particles import ParticleStore
 from shipsph.physics import SchemeParams, hydrostatic_density
 
@@ -35,7 +37,9 @@ def build_model(cfg: Config, *, dim: int, dx: float, fluid: Fluid, tank_mesh, do
     """Assemble the model. u_ref [m/s]: reference velocity, c0 = numerics.c0_factor * u_ref;
     ``walls`` (WallElements) replaces the elements made from ``tank_mesh``."""
     nc = cfg.numerics
-    set_threads(nc.threads or None)
+    comm = get_comm()
+    # threads per rank: the node's cores shared by its ranks (numerics.threads overrides)
+    set_threads(nc.threads or max(1, (os.cpu_count() or 1) // comm.ranks_per_node()))
     kernel = make_kernel(nc.kernel, nc.h_over_dx * dx, dim)
     c0 = nc.c0_factor * u_ref
     scheme = SchemeParams(kernel, RHO0, c0, delta=nc.delta, alpha=nc.alpha, gravity=(0.0, 0.0, -G))

@@ -42,36 +42,79 @@ def _parser() -> argparse.ArgumentParser:
 
 def main(argv=None) -> int:
     from shipsph.io import CheckpointError
+    from shipsph.parallel import get_comm
 
     args = _parser().parse_args(argv)
+    comm = get_comm()
     try:
         return {"run": _run, "check": _check, "cases": _cases, "info": _info}[args.command](args)
-    except (ConfigError, CheckpointError) as exc:
-        print(f"shipsph: error: {exc}", file=sys.stderr)
+    except (ConfigError, CheckpointError) as exc:  # raised alike on every rank
+        _say(f"shipsph: error: {exc}")
         return EXIT_USER
     except KeyboardInterrupt:
-        print("shipsph: interrupted", file=sys.stderr)
+        _say("shipsph: interrupted")
         return 130
+    except BaseException:
+        if comm.size > 1:  # an internal error on one rank must not leave the others waiting
+            import traceback
+
+            traceback.print_exc()
+            print(f"shipsph: rank {comm.rank} failed; aborting all {comm.size} ranks", file=sys.stderr)
+            comm.abort(1)
+        raise
+
+
+def _say(text: str) -> None:
+    """Print a user-facing line once (rank 0) to stderr."""
+    from shipsph.parallel import get_comm
+
+    if get_comm().rank == 0:
+        print(text, file=sys.stderr)
+
+
+def _warm_up_compilation(comm) -> None:
+    """Rank 0 compiles (or loads) every kernel before the others start, so that ranks do
+    not race to write the same numba cache files."""
+    if comm.size == 1:
+        return
+    if comm.rank == 0:
+        from shipsph import cases
+        from shipsph.parallel import comm as comm_module
+
+        saved, comm_module._COMM = comm_module._COMM, comm_module.SerialComm()
+        try:
+            for case in ("dambreak3d", "dambreak2d"):
+                sim = cases.build(case, ["geometry.a_over_dx=4", "run.progress=false"])
+                sim.model.step()
+                sim.model.refresh_derived()
+        finally:
+            comm_module._COMM = saved
+    comm.barrier()
 
 
 def _run(args) -> int:
     from shipsph import cases
+    from shipsph.parallel import get_comm
     from shipsph.simulation import RunInterrupted, SimulationError
 
+    comm = get_comm()
     cfg = cases.load_config(args.case, args.set)
+    _warm_up_compilation(comm)
     sim = cases.build(cfg)
     out = Path(args.out) if args.out else Path("results") / cfg.case
-    print(f"shipsph {__version__}: {cfg.case}, {sim.model.store.n} particles, "
-          f"{sim.model.walls.n} wall elements -> {out}", file=sys.stderr)
+    n_total = comm.allreduce(sim.model.store.n, "sum") if comm.size > 1 else sim.model.store.n
+    ranks = f" on {comm.size} MPI ranks" if comm.size > 1 else ""
+    _say(f"shipsph {__version__}: {cfg.case}, {n_total} particles, {sim.model.walls.n} wall elements{ranks} -> {out}")
     try:
         result = sim.run(out, resume=args.resume)
     except SimulationError as exc:
-        print(f"shipsph: error: {exc} The offending particles and the last good state are in {out / 'failure'}.",
-              file=sys.stderr)
+        _say(f"shipsph: error: {exc} The offending particles and the last good state are in {out / 'failure'}.")
         return EXIT_BLOWUP
     except RunInterrupted as exc:
-        print(f"shipsph: {exc}. Continue with: shipsph run {args.case} --out {out} --resume auto", file=sys.stderr)
+        _say(f"shipsph: {exc}. Continue with: shipsph run {args.case} --out {out} --resume auto")
         return EXIT_SIGNAL + exc.signum
+    if comm.rank != 0:
+        return 0
     if result.resumed_from is not None:
         print(f"resumed from {result.resumed_from}", file=sys.stderr)
     if not result.rows:
@@ -85,7 +128,7 @@ def _run(args) -> int:
         from shipsph.io.figures import plot_particles
 
         path = out / "final_state.png"
-        plot_particles(sim.model, path, title=f"{cfg.case}, t = {sim.model.time:.3f} s")
+        plot_particles(sim._replica or sim.model, path, title=f"{cfg.case}, t = {sim.model.time:.3f} s")
         print(f"figure: {path}", file=sys.stderr)
     return 0
 

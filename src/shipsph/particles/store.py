@@ -15,8 +15,9 @@ N_PROGNOSTIC = 7
 _INDEX = {name: i for i, name in enumerate(FIELDS)}
 
 FLUID = 0
-GHOST = 1  # a neighbour-only image of a fluid particle (symmetry plane; later MPI halos)
-KIND_NAMES = {FLUID: "fluid", GHOST: "ghost"}
+GHOST = 1  # a neighbour-only mirror image of a particle (symmetry plane)
+HALO = 2  # a neighbour-only copy of a particle owned by another MPI rank
+KIND_NAMES = {FLUID: "fluid", GHOST: "ghost", HALO: "halo"}
 
 
 def field_index(name: str) -> int:
@@ -97,6 +98,20 @@ class ParticleStore:
         if k:
             self.next_gid = max(self.next_gid, int(gid.max()) + 1)
         return gid
+
+    def append_columns(self, data: np.ndarray, gid: np.ndarray, kind) -> None:
+        """Append raw columns (all rows of ``data``), keeping their ids (migration, halos)."""
+        k = gid.size
+        self.reserve(self.n + k)
+        s = slice(self.n, self.n + k)
+        self.data[:, s] = data
+        self.gid[s] = gid
+        self.kind[s] = kind
+        self.n += k
+
+    def columns(self, idx: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(data, gid, kind) of the particles ``idx`` (copies), the unit of every message."""
+        return self.data[:, : self.n][:, idx], self.gid[: self.n][idx], self.kind[: self.n][idx]
 
     def permute(self, perm: np.ndarray) -> None:
         """Reorder live particles: new i is old ``perm[i]``."""

@@ -25,6 +25,7 @@ import numpy as np
 
 from shipsph.config import ConfigError
 from shipsph.diagnostics import summary
+from shipsph.parallel import get_comm
 from shipsph.io import (
     CheckpointError,
     CsvWriter,
@@ -81,10 +82,46 @@ class Simulation:
         self.probes = dict(probes or {})
         self.name = name or config.case
         self._signal = None
+        self._replica = None
+        self.comm = get_comm()
+        if self.comm.size > 1:
+            model.distribute(self.comm, balance_every=config.run.balance_every,
+                             threshold=config.run.balance_threshold)
+
+    # -- the global state for output (MPI: gathered on rank 0) ---------------------------
+    def _view(self, store=None):
+        """The model to measure and write: the model itself on one rank; with MPI, on rank 0
+        a serial replica holding every rank's particles (collective; None elsewhere)."""
+        m = self.model
+        if self.comm.size == 1:
+            return m
+        clamp_events = self.comm.allreduce(m.stats.clamp_events, "sum")
+        if store is not None:
+            saved, m.store = m.store, store
+        try:
+            got = m.gather()
+        finally:
+            if store is not None:
+                m.store = saved
+        if got is None:
+            return None
+        from shipsph.model import Model
+        from shipsph.particles import ParticleStore
+
+        data, gid, kind = got
+        if self._replica is None:
+            self._replica = Model(ParticleStore(gid.size), m.scheme, m.walls, m.wall_options, m.grid, m.options)
+        r = self._replica
+        r.store.n = 0
+        r.store.append_columns(data, gid, kind)
+        r.store.next_gid = m.store.next_gid
+        r.time, r.step_count, r.last_dt = m.time, m.step_count, m.last_dt
+        r.stats.clamp_events, r.stats.skin_retries, r.stats.steps = clamp_events, m.stats.skin_retries, m.stats.steps
+        return r
 
     # -- what is measured and written ----------------------------------------------------
-    def row(self) -> dict:
-        m = self.model
+    def row(self, m=None) -> dict:
+        m = m or self.model
         s = summary(m.store, m.scheme.rho0, m.scheme.c0, m.gravity(m.time))
         r = {"time": m.time, "dt": m.last_dt if m.step_count else 0.0, "n_particles": m.store.n}
         r.update(s)
@@ -94,9 +131,9 @@ class Simulation:
             r[name] = f(m)
         return r
 
-    def snapshot(self, path: Path, mask: np.ndarray | None = None) -> None:
+    def snapshot(self, path: Path, mask: np.ndarray | None = None, m=None) -> None:
         """Write the particles (or those in ``mask``) in the configured format."""
-        m = self.model
+        m = m or self.model
         m.refresh_derived()
         st, n = m.store, m.store.n
         sel = slice(None) if mask is None else mask
@@ -123,20 +160,26 @@ class Simulation:
         return bad_nan, bad_rho & ~bad_nan, bad_out
 
     def check(self) -> None:
-        """Raise SimulationError if any particle is NaN, off in density or out of the domain."""
+        """Raise SimulationError if any particle is NaN, off in density or out of the domain
+        (on every rank at once: the counts are reduced over the ranks)."""
         m = self.model
         bad_nan, bad_rho, bad_out = self._bad_particles()
         bad = bad_nan | bad_rho | bad_out
-        if not bad.any():
+        counts = np.array([bad_nan.sum(), bad_rho.sum(), bad_out.sum()])
+        if self.comm.size > 1:
+            counts = self.comm.allreduce(counts, "sum")
+        if not counts.any():
             return
         ids = m.store.ids[bad][:10].tolist()
+        if self.comm.size > 1:
+            ids = sorted(i for part in self.comm.allgather(ids) for i in part)[:10]
         what = []
-        if bad_nan.any():
-            what.append(f"{int(bad_nan.sum())} particle(s) with NaN/inf state")
-        if bad_rho.any():
-            what.append(f"{int(bad_rho.sum())} particle(s) with density off by more than {DENSITY_BAND:.0%}")
-        if bad_out.any():
-            what.append(f"{int(bad_out.sum())} particle(s) outside the domain")
+        if counts[0]:
+            what.append(f"{int(counts[0])} particle(s) with NaN/inf state")
+        if counts[1]:
+            what.append(f"{int(counts[1])} particle(s) with density off by more than {DENSITY_BAND:.0%}")
+        if counts[2]:
+            what.append(f"{int(counts[2])} particle(s) outside the domain")
         hint = ("Probable causes: a time step too large (lower numerics.cfl, now "
                 f"{self.config.numerics.cfl}), too coarse a resolution, or a speed of sound too low for the "
                 f"flow (raise numerics.c0_factor, now {self.config.numerics.c0_factor}); particles leaving "
@@ -147,12 +190,13 @@ class Simulation:
         )
 
     # -- checkpoints ---------------------------------------------------------------------
-    def write_checkpoint(self, folder: Path, n_out: int) -> Path:
-        arrays, attrs = model_arrays(self.model)
+    def write_checkpoint(self, folder: Path, n_out: int, m=None) -> Path:
+        m = m or self.model
+        arrays, attrs = model_arrays(m)
         attrs.update(n_out=n_out, case=self.config.case, config_toml=self.config.to_toml(),
                      problem_digest=self.config.problem_digest(), threads=_threads())
         folder.mkdir(parents=True, exist_ok=True)
-        path = folder / checkpoint_name(self.model.step_count)
+        path = folder / checkpoint_name(m.step_count)
         write_checkpoint(path, arrays, attrs)
         for old in list_checkpoints(folder)[: -self.config.run.checkpoints_kept]:
             old.unlink(missing_ok=True)
@@ -161,9 +205,11 @@ class Simulation:
     # -- the loop ------------------------------------------------------------------------
     def run(self, out_dir=None, resume=None) -> RunResult:
         """resume: None (fresh), "auto" (newest valid checkpoint in OUT/checkpoints, else
-        fresh) or a checkpoint path."""
+        fresh) or a checkpoint path. With MPI every rank calls this; rank 0 writes."""
         rc = self.config.run
         m = self.model
+        comm = self.comm
+        root = comm.rank == 0
         out = Path(out_dir) if out_dir is not None else None
         result = RunResult(out_dir=out)
         n_out = 0
@@ -175,7 +221,8 @@ class Simulation:
         series = csv = None
         ext = ".vtu" if rc.output_format == "vtu" else ".vtkhdf"
         columns = list(BASE_COLUMNS) + list(self.probes)
-        if out is not None:
+        writes = out is not None and root
+        if writes:
             out.mkdir(parents=True, exist_ok=True)
             (out / "particles").mkdir(exist_ok=True)
             write_text_atomic(out / "case.toml", self.config.to_toml())
@@ -192,29 +239,37 @@ class Simulation:
         ckpt_dir = out / "checkpoints" if out is not None else None
         t_end = rc.t_end
         n_outputs = int(math.floor(t_end / rc.output_interval + 1e-9))
-        monitor = Monitor(self.name, out, rc.progress, t_end, m)
+        monitor = Monitor(self.name, out if root else None, rc.progress and root, t_end, m)
         last_ckpt_wall = _time.perf_counter()
         last_ckpt: Path | None = None
+        last_output_time = None
         t0 = _time.perf_counter()
 
         def output(final: bool = False):
-            nonlocal n_out
-            row = self.row()
-            result.rows.append(row)
-            if csv is not None:
-                csv.write(row)
+            nonlocal n_out, last_output_time
+            v = self._view()
+            last_output_time = m.time
             every = rc.snapshot_every
-            if series is not None and (n_out == 0 or final or (every and n_out % every == 0)):
-                name = f"particles/{self.name}_{n_out:05d}{ext}"
-                self.snapshot(out / name)
-                series.add(name, m.time)
+            if v is not None:
+                # sums over particles in global-id order: the same digits on any number of ranks
+                v.store.permute(np.argsort(v.store.ids, kind="stable"))
+                row = self.row(v)
+                result.rows.append(row)
+                if csv is not None:
+                    csv.write(row)
+                if series is not None and (n_out == 0 or final or (every and n_out % every == 0)):
+                    name = f"particles/{self.name}_{n_out:05d}{ext}"
+                    self.snapshot(out / name, m=v)
+                    series.add(name, m.time)
+                monitor.output(row, last_ckpt)
             n_out += 1
-            monitor.output(row, last_ckpt)
 
         def checkpoint():
             nonlocal last_ckpt, last_ckpt_wall
             if ckpt_dir is not None:
-                last_ckpt = self.write_checkpoint(ckpt_dir, n_out)
+                v = self._view()
+                if v is not None:
+                    last_ckpt = self.write_checkpoint(ckpt_dir, n_out, m=v)
                 last_ckpt_wall = _time.perf_counter()
 
         previous = self._install_signal_handlers()
@@ -231,16 +286,20 @@ class Simulation:
                 if m.time >= next_t * (1 - 1e-12) or m.time >= t_end * (1 - 1e-12):
                     output(final=m.time >= t_end * (1 - 1e-12) or n_out >= n_outputs)
                 if rc.max_steps and m.step_count >= rc.max_steps:
-                    if not result.rows or result.rows[-1]["time"] != m.time:
+                    if last_output_time != m.time:
                         output(final=True)
                     break
-                if (rc.checkpoint_every and m.step_count % rc.checkpoint_every == 0) or (
-                        rc.checkpoint_interval and _time.perf_counter() - last_ckpt_wall >= rc.checkpoint_interval):
+                due = bool(rc.checkpoint_every and m.step_count % rc.checkpoint_every == 0) or bool(
+                    rc.checkpoint_interval and _time.perf_counter() - last_ckpt_wall >= rc.checkpoint_interval)
+                signum = self._signal or 0
+                if comm.size > 1:  # the ranks decide together (wall clocks and signals differ)
+                    due, signum = comm.allreduce(int(due), "max"), comm.allreduce(signum, "max")
+                if due:
                     checkpoint()
-                if self._signal is not None:
+                if signum:
                     checkpoint()
                     monitor.finish("interrupted", last_ckpt)
-                    raise RunInterrupted(self._signal, m.time, m.step_count, last_ckpt)
+                    raise RunInterrupted(signum, m.time, m.step_count, last_ckpt)
             checkpoint()
             monitor.finish("finished", last_ckpt)
         except SimulationError as exc:
@@ -271,30 +330,45 @@ class Simulation:
             print(f"shipsph: note: resuming with changed numerics ({changed}); the run will not reproduce an "
                   "uninterrupted one bit for bit.", file=sys.stderr)
         restore_model(self.model, arrays, attrs, str(path))
+        if self.comm.size > 1:  # the checkpoint holds every particle: split it over this run's ranks
+            self.model.distribute(self.comm, self.model.balance_every, self.model.balance_threshold)
         return int(attrs["n_out"])
 
     def _write_failure(self, folder: Path, good, exc: SimulationError, n_out: int) -> None:
         """The offending particles now, and the last good state (snapshot + checkpoint)."""
         m = self.model
-        folder.mkdir(parents=True, exist_ok=True)
         bad_nan, bad_rho, bad_out = self._bad_particles()
         bad = bad_nan | bad_rho | bad_out
         st = m.store
-        write_vtkhdf(folder / "offending_particles.vtkhdf", np.nan_to_num(st.positions.T[bad]),
-                     {"velocity": st.velocities.T[bad], "density": st["rho"][bad], "global_id": st.ids[bad],
-                      "nan": bad_nan[bad].astype(np.int8), "density_out_of_band": bad_rho[bad].astype(np.int8),
-                      "outside_domain": bad_out[bad].astype(np.int8)}, time=m.time)
+        flags = np.stack([bad_nan, bad_rho, bad_out]).astype(np.int8)[:, bad]
+        parts = self.comm.gather((st.positions[:, bad], st.velocities[:, bad], st["rho"][bad], st.ids[bad], flags))
         store, t, step = good
-        m.store, m.time, m.step_count = store, t, step
-        self.snapshot(folder / "last_good_state.vtkhdf")
-        arrays, attrs = model_arrays(m)
+        now = (m.time, m.step_count)
+        m.time, m.step_count = t, step
+        v = self._view(store=store)  # collective
+        m.time, m.step_count = now
+        if parts is None:
+            return
+        folder.mkdir(parents=True, exist_ok=True)
+        cat = lambda k: np.concatenate([p[k] for p in parts], axis=-1)  # noqa: E731
+        pos, vel, rho, ids, fl = cat(0), cat(1), cat(2), cat(3), cat(4)
+        write_vtkhdf(folder / "offending_particles.vtkhdf", np.nan_to_num(pos.T),
+                     {"velocity": vel.T, "density": rho, "global_id": ids, "nan": fl[0],
+                      "density_out_of_band": fl[1], "outside_domain": fl[2]}, time=now[0])
+        if v is self.model:  # serial: write the good state through the model itself
+            saved = (m.store, m.time, m.step_count)
+            m.store, m.time, m.step_count = store, t, step
+        self.snapshot(folder / "last_good_state.vtkhdf", m=v)
+        arrays, attrs = model_arrays(v)
         attrs.update(n_out=n_out, case=self.config.case, config_toml=self.config.to_toml(),
                      problem_digest=self.config.problem_digest(), threads=_threads())
         write_checkpoint(folder / "last_good_state.h5", arrays, attrs)
         write_text_atomic(folder / "README.txt", f"{exc}\n\noffending_particles.vtkhdf: the particles that "
                           "tripped the guard, one step after\nlast_good_state.vtkhdf / last_good_state.h5: the state "
-                          f"at t = {m.time:.6g} s (step {m.step_count}), a snapshot for ParaView and a checkpoint\n"
+                          f"at t = {t:.6g} s (step {step}), a snapshot for ParaView and a checkpoint\n"
                           "for `shipsph run ... --resume failure/last_good_state.h5`.\n")
+        if v is self.model:
+            m.store, m.time, m.step_count = saved
 
     # -- signals -------------------------------------------------------------------------
     def _install_signal_handlers(self):
