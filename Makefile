@@ -9,7 +9,7 @@ OUT    ?= results/dambreak3d
 $(BIN)/shipsph: pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
-	$(BIN)/python -m pip install --quiet -e ".[dev]"
+	$(BIN)/python -m pip install --quiet -e ".[dev,mpi]"
 	touch $(BIN)/shipsph
 
 venv: $(BIN)/shipsph

@@ -15,6 +15,8 @@ wall terms (boundary integrals, gamma), and the final combination.
 from __future__ import annotations
 
 import math
+import time
+from collections import defaultdict
 from dataclasses import dataclass
 
 import numpy as np
@@ -104,6 +106,7 @@ class Model:
         self.balance_threshold = 0.1
         self.balance_every = 0
         self.balance_seconds = 0.0
+        self.timing: dict[str, float] = defaultdict(float)  # wall seconds by phase (benchmarks)
         self._alloc(store.data.shape[1])
         self.last_dt = math.nan
 
@@ -130,12 +133,11 @@ class Model:
 
     def balance(self) -> None:
         """One call of the diffusive load balancer; particles move at the next migration."""
-        import time
-
         t0 = time.perf_counter()
         d = self.domain
         d.slabs = d.slabs.diffused(self.plane_histogram(), self.balance_threshold)
         self.balance_seconds += time.perf_counter() - t0
+        self.timing["balance"] += time.perf_counter() - t0
 
     def gather(self, root: int = 0):
         """(data, gid, kind) of all owned particles, sorted by global id, on ``root``."""
@@ -197,7 +199,9 @@ class Model:
         tg, gh, src = self.targets, self.ghosts, self.ghost_src
         compute_gradients(data, vol, self.cells, prm, self.grad, lmin, targets=tg)
         if self.domain is not None:  # the halos' density gradient from their owners
+            t0 = time.perf_counter()
             self.domain.refresh(self.grad[:, :n])
+            self.timing["halo_refresh"] += time.perf_counter() - t0
         if gh.size:  # the images' density gradient for pass 2
             MirrorPlane.mirror_columns(self.grad, gh, src, flip_rows=(1,))
         drho, gamma = self.drho[:n], self.gamma[:n]
@@ -208,7 +212,9 @@ class Model:
             gamma[gh] = 1.0
         finish_rates(data[:7, :n], self.gradp[:, :n], self.visc[:, :n], drho, gamma, g, out)
         if self.domain is not None:  # the halos advance with their owners' rates
+            t0 = time.perf_counter()
             self.domain.refresh(out)
+            self.timing["halo_refresh"] += time.perf_counter() - t0
         if gh.size:  # d(y)/dt = v and dv/dt flip sign: RK4 keeps each ghost its source's image
             MirrorPlane.mirror_columns(out, gh, src, flip_rows=(1, 4))
 
@@ -223,8 +229,12 @@ class Model:
         st = self.store
         self.drop_ghosts()
         if self.domain is not None:
+            t0 = time.perf_counter()
             self.domain.migrate(st, self.grid)
+            t1 = time.perf_counter()
             self.domain.make_halos(st, self.grid)
+            self.timing["migration"] += t1 - t0
+            self.timing["halo_build"] += time.perf_counter() - t1
         if self.mirror is not None:
             self.mirror.add_ghosts(st, self.grid.search_radius)
         if st.data.shape[1] != self._cap:
@@ -256,6 +266,7 @@ class Model:
 
     def step(self, dt_max: float = math.inf) -> float:
         """Advance one time step; returns the dt taken."""
+        t_step = time.perf_counter()
         self.prepare()
         k1 = np.empty_like(self.state)
         self.rates(self.time, self.state, k1)
@@ -278,6 +289,7 @@ class Model:
         self.stats.steps += 1
         self.last_dt = dt
         self.end_step(dt)
+        self.timing["step"] += time.perf_counter() - t_step
         return dt
 
     def end_step(self, dt: float) -> None:

@@ -12,6 +12,8 @@ from __future__ import annotations
 import os
 import sys
 
+import numpy as np
+
 
 class SerialComm:
     rank = 0
@@ -32,6 +34,9 @@ class SerialComm:
     def exchange(self, sends: dict) -> dict:
         """sends: {rank: payload}; returns {rank: payload received from it}."""
         return dict(sends) if 0 in sends else {}
+
+    def exchange_arrays(self, sends: dict, recv_shapes: dict) -> dict:
+        return {r: np.array(a) for r, a in sends.items()} if 0 in sends else {}
 
     def barrier(self) -> None:
         pass
@@ -72,6 +77,16 @@ class MPIComm:
         got = {r: self.comm.recv(source=r, tag=tag) for r in sends}
         for q in reqs:
             q.wait()
+        return got
+
+    def exchange_arrays(self, sends: dict, recv_shapes: dict, tag: int = 11) -> dict:
+        """Like ``exchange`` for float64 arrays of known shapes, without pickling: the
+        buffers go straight to MPI (the per-stage halo refresh)."""
+        got = {r: np.empty(recv_shapes[r]) for r in recv_shapes}
+        reqs = [self.comm.Irecv(got[r], source=r, tag=tag) for r in recv_shapes]
+        bufs = {r: np.ascontiguousarray(a, dtype=np.float64) for r, a in sends.items()}
+        reqs += [self.comm.Isend(b, dest=r, tag=tag) for r, b in bufs.items()]
+        self._MPI.Request.Waitall(reqs)
         return got
 
     def barrier(self) -> None:

@@ -72,8 +72,8 @@ class DistributedParticles:
 
     def refresh(self, block: np.ndarray) -> None:
         """Overwrite the halo columns of ``block`` (rows x particles) with the owners' values."""
-        got = self.comm.exchange({r: block[:, idx] for r, idx in self.send_idx.items()})
+        rows = block.shape[0]
+        got = self.comm.exchange_arrays({r: block[:, idx] for r, idx in self.send_idx.items()},
+                                        {r: (rows, idx.size) for r, idx in self.recv_idx.items()})
         for r, arr in got.items():
-            if arr.shape[1] != self.recv_idx[r].size:
-                raise RuntimeError(f"halo from rank {r}: {arr.shape[1]} columns for {self.recv_idx[r].size} halos")
             block[:, self.recv_idx[r]] = arr

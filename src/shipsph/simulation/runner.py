@@ -332,6 +332,8 @@ class Simulation:
         restore_model(self.model, arrays, attrs, str(path))
         if self.comm.size > 1:  # the checkpoint holds every particle: split it over this run's ranks
             self.model.distribute(self.comm, self.model.balance_every, self.model.balance_threshold)
+            if self.comm.rank:  # counters are summed over the ranks: keep the restored total once
+                self.model.stats.clamp_events = 0
         return int(attrs["n_out"])
 
     def _write_failure(self, folder: Path, good, exc: SimulationError, n_out: int) -> None:

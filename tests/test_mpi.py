@@ -1,0 +1,149 @@
+"""The parallel engine under mpiexec: the same answer on any rank count, restart across
+rank counts, load balancing (METHOD.md 8, 9.9). Oversubscribed ranks are fine on 2 cores."""
+
+from __future__ import annotations
+
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from shipsph.io import list_checkpoints, read_checkpoint
+
+pytestmark = pytest.mark.mpi
+mpi4py = pytest.importorskip("mpi4py", reason="the MPI tests need the mpi extra: pip install 'shipsph[mpi]'")
+MPIEXEC = shutil.which("mpiexec", path=str(Path(sys.executable).parent)) or shutil.which("mpiexec")
+
+CASE = ["dambreak3d", "--set", "geometry.a_over_dx=6", "--set", "run.t_end=1.0", "--set", "run.output_interval=0.02",
+        "--set", "run.balance_every=10", "--set", "run.progress=false", "--set", "run.snapshot_every=0"]
+
+
+def _run(ranks: int, out: Path, *extra, threads: int = 1, timeout: int = 300):
+    env = dict(os.environ, NUMBA_NUM_THREADS="2")
+    cmd = [MPIEXEC, "-n", str(ranks), sys.executable, "-m", "shipsph.cli.main", "run", *CASE,
+           "--set", f"numerics.threads={threads}", "--out", str(out), *extra]
+    res = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout, env=env)
+    assert res.returncode == 0, res.stderr[-3000:]
+    return res
+
+
+def _final(out: Path):
+    return read_checkpoint(list_checkpoints(out / "checkpoints")[-1])
+
+
+@pytest.fixture(scope="module")
+def serial_200(tmp_path_factory):
+    out = tmp_path_factory.mktemp("mpi") / "r1t1"
+    _run(1, out, "--set", "run.max_steps=200")
+    return out
+
+
+@pytest.mark.parametrize("ranks,threads", [(1, 2), (2, 1), (3, 1), (4, 1), (2, 2)])
+def test_same_particles_on_any_number_of_ranks_and_threads(serial_200, tmp_path, ranks, threads):
+    out = tmp_path / f"r{ranks}t{threads}"
+    _run(ranks, out, "--set", "run.max_steps=200", threads=threads)
+    ref, ref_attrs = _final(serial_200)
+    got, attrs = _final(out)
+    assert attrs["step"] == ref_attrs["step"] == 200 and attrs["time"] == ref_attrs["time"]
+    assert np.array_equal(got["gid"], ref["gid"])  # every particle still there, once
+    assert got["data"].shape == ref["data"].shape
+    # bitwise: the halos follow their owners' arithmetic and every sum runs in the serial order
+    assert np.array_equal(got["data"], ref["data"])
+    assert (out / "diagnostics.csv").read_text() == (serial_200 / "diagnostics.csv").read_text()
+    assert got["data"][7].sum() == ref["data"][7].sum()  # mass, exactly
+
+
+def test_checkpoint_from_four_ranks_resumes_on_two_and_one(serial_200, tmp_path):
+    four = tmp_path / "four"
+    # stop at an output time (t_end = 0.1 s, step ~80): the schedule is that of the long run
+    _run(4, four, "--set", "run.t_end=0.1", "--set", "run.checkpoint_every=30")
+    for ranks in (2, 1):
+        out = tmp_path / f"resume{ranks}"
+        shutil.copytree(four, out)
+        res = _run(ranks, out, "--set", "run.max_steps=200", "--resume", "auto")  # t_end back to 1.0
+        assert "resumed from" in res.stderr
+        got, attrs = _final(out)
+        ref, _ = _final(serial_200)
+        assert attrs["step"] == 200
+        assert np.array_equal(got["data"], ref["data"]), ranks
+        assert (out / "diagnostics.csv").read_text() == (serial_200 / "diagnostics.csv").read_text()
+
+
+def test_diffusive_balancer_evens_a_skewed_start_and_keeps_the_answer(tmp_path):
+    """All water in the first quarter of the tank: the balancer spreads it over 4 ranks."""
+    script = tmp_path / "balance.py"
+    script.write_text(f'''
+import json, numpy as np
+from shipsph import cases
+from shipsph.parallel import get_comm
+comm = get_comm()
+sim = cases.build("dambreak3d", ["geometry.a_over_dx=8", "geometry.tank_length=4", "run.balance_every=0"])
+m = sim.model
+counts = lambda: comm.allgather(int(m.store.n))
+history = [counts()]
+for call in range(8):
+    m.balance()
+    m.prepare()          # migration to the new slabs
+    m.drop_ghosts()
+    history.append(counts())
+if comm.rank == 0:
+    json.dump({{"history": history, "bounds": m.domain.slabs.bounds.tolist(),
+               "seconds": m.balance_seconds}}, open("{tmp_path / 'balance.json'}", "w"))
+''')
+    env = dict(os.environ, NUMBA_NUM_THREADS="1")
+    res = subprocess.run([MPIEXEC, "-n", "4", sys.executable, str(script)], capture_output=True, text=True,
+                         timeout=300, env=env)
+    assert res.returncode == 0, res.stderr[-3000:]
+    import json
+
+    doc = json.loads((tmp_path / "balance.json").read_text())
+    first, last = np.array(doc["history"][0]), np.array(doc["history"][-1])
+    assert first.sum() == last.sum()  # no particle lost or doubled by migration
+    mean = first.mean()
+    assert first.max() > 1.5 * mean  # the start really is skewed
+    # converged to the plane granularity: every rank within threshold + one plane of the mean
+    plane = 8 * 8 * 16  # particles in one cell plane of the column (a/dx = 8, width a, height 2a, 0.6R cells)
+    assert np.abs(last - mean).max() <= 0.1 * mean + plane, doc
+    calls = next(i for i, h in enumerate(doc["history"]) if np.abs(np.array(h) - mean).max() <= 0.1 * mean + plane)
+    assert calls <= 5, doc
+
+
+def test_slab_diffusion_converges_on_fine_planes():
+    from shipsph.parallel import Slabs
+
+    counts = np.zeros(200)
+    counts[:50] = 100.0  # all the load in the first quarter
+    s = Slabs(200, 4, 0, 2).balanced(np.ones(200))  # equal widths: rank 0 holds everything
+    history = [s.loads(counts)]
+    for _ in range(12):
+        s = s.diffused(counts, 0.1)
+        history.append(s.loads(counts))
+    loads = history[-1]
+    assert loads.sum() == counts.sum()
+    assert np.abs(loads - loads.mean()).max() <= 0.1 * loads.mean() + 100.0
+    assert np.all(np.diff(s.bounds) >= 2)
+
+
+def test_an_exception_on_one_rank_aborts_every_rank_promptly(tmp_path):
+    """Rank 1 fails inside the run while rank 0 waits in a collective: no hang."""
+    script = tmp_path / "fail.py"
+    script.write_text('''
+import sys
+import shipsph.cli.main as cli
+from shipsph.parallel import get_comm
+comm = get_comm()
+def broken(args):
+    if comm.rank == 1:
+        raise RuntimeError("deliberate failure on rank 1")
+    comm.barrier()  # rank 0 would wait here for ever without the abort
+    return 0
+cli._run = broken
+sys.exit(cli.main(["run", "dambreak2d"]))
+''')
+    res = subprocess.run([MPIEXEC, "-n", "2", sys.executable, str(script)], capture_output=True, text=True, timeout=120)
+    assert res.returncode != 0
+    assert "deliberate failure on rank 1" in res.stderr and "aborting all 2 ranks" in res.stderr
