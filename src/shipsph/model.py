@@ -302,6 +302,11 @@ class Model:
             self.stats.clamp_events += clamp_to_walls(
                 self.store.data, cell, self.grid, self.walls, o.clamp_distance * o.dx, 0.5 * o.dx, n=self.store.n
             )
+        if self.mirror is not None:  # a particle that crossed the symmetry plane is reflected back
+            y, v = self.store.data[1, : self.store.n], self.store.data[4, : self.store.n]
+            behind = y < 0.0
+            if behind.any():
+                y[behind], v[behind] = -y[behind], -v[behind]
         if o.damping_rate > 0.0 and self.time < o.damping_time:
             self.store.velocities[...] *= max(0.0, 1.0 - o.damping_rate * dt)
 

@@ -85,11 +85,11 @@ def pack_particles(pos: np.ndarray, dx: float, scheme, walls, grid, z_fs: float,
             step[1] = 0.0
         p += step
         np.minimum(p[2], z_fs - 0.5 * dx, out=p[2])  # the free surface stays where it was
-        if symmetry:
-            np.maximum(p[1], 0.25 * dx, out=p[1])
         if walls.n:
             data = np.zeros((8, p.shape[1]))
             data[0:3] = p
             clamp_to_walls(data, grid.cell_ids(p), grid, walls, 0.25 * dx, 0.5 * dx)
             p = np.ascontiguousarray(data[0:3])
+        if symmetry:  # last: the wall clamp near a thin stem may push across the plane
+            np.maximum(np.abs(p[1]), 0.25 * dx, out=p[1])
     return p.T.copy(), history

@@ -52,8 +52,8 @@ class HullGeometry:
 
 def _hull_mesh(g: HullGeometry, dx: float):
     if g.hull == "wigley":
-        nx = max(40, int(math.ceil(g.length / dx)))
-        nz = max(8, int(math.ceil(2 * g.draft / dx)))
+        nx = max(80, 2 * int(math.ceil(g.length / dx)))  # volume within 0.1 % of (4/9) L B T
+        nz = max(24, 4 * int(math.ceil(g.draft / dx)))
         return wigley_hull(g.length if g.length > 0 else 1.0, g.beam, g.draft, g.freeboard, nx=nx, nz=nz), "wigley"
     path = Path(g.hull)
     try:
@@ -73,12 +73,12 @@ def build_hullstatic(cfg: Config) -> Simulation:
         require_watertight(mesh, name)
         if g.length > 0:
             mesh = scale_to_length(mesh, g.length)
+        else:  # the file's own units: its height must fit the draft given in metres
+            check_units(float(np.ptp(mesh.vertices[:, 2])), 2.0 * T, name)
         L = float(np.ptp(mesh.vertices[:, 0]))
         # whole numbers of particle spacings, so that the lattice meets every tank wall at dx/2
         Lt = dx * round(g.tank_length * L / dx)
         hw = dx * round(g.tank_half_width * L / dx)
-        if g.length == 0:
-            check_units(L, Lt / g.tank_length, name)
         hull = place_hull(mesh, T, waterline_z=H, x_centre=0.5 * Lt, name=name)
         require_inside_tank(hull, [0.0, -hw, 0.0], [Lt, hw, np.inf], name, clearance=dx)
     except GeometryError as exc:
@@ -90,8 +90,12 @@ def build_hullstatic(cfg: Config) -> Simulation:
     walls = WallElements.concatenate([walls_from_mesh(tank, 0.5 * dx, fluid_inside=True, body=0),
                                       walls_from_mesh(hull, 0.5 * dx, fluid_inside=False, body=1)])
     radius = cfg.numerics.h_over_dx * dx * (3.0 if cfg.numerics.kernel == "gaussian" else 2.0)
-    if g.symmetry:  # elements beyond the support of every particle with y > 0 are dead weight
-        walls = walls.subset(walls.pos[1] > -radius * (1.0 + cfg.numerics.skin))
+    if g.symmetry:
+        # elements beyond the support of every particle with y > 0 are dead weight, and
+        # elements lying in the plane itself (the centre-plane lid of a half-hull file) must go:
+        # the mirror images stand for the water there
+        in_plane = (np.abs(walls.pos[1]) < 1e-9 * L) & (np.abs(walls.normal[1]) > 0.99)
+        walls = walls.subset((walls.pos[1] > -radius * (1.0 + cfg.numerics.skin)) & ~in_plane)
     model = build_model(cfg, dim=3, dx=dx, fluid=Fluid(pos, H), tank_mesh=None, domain_lo=[0.0, lo_y, 0.0],
                         domain_hi=[Lt, hw, wall_h], u_ref=math.sqrt(G * H), walls=walls,
                         symmetry_plane=g.symmetry)
