@@ -28,7 +28,7 @@ def measure(args) -> None:
 
     comm = get_comm()
     sim = cases.build("dambreak3d", [f"geometry.a_over_dx={args.a_over_dx}", f"numerics.threads={args.threads}",
-                                     "geometry.tank_length=4", "run.balance_every=10"])
+                                     "geometry.tank_length=4", "run.balance_every=10", "run.balance_by=time"])
     m = sim.model
     for _ in range(2):  # compile / warm caches
         m.step()
@@ -58,7 +58,9 @@ def measure(args) -> None:
                    s_per_step=step, particle_steps_per_s=total / step, breakdown_s=breakdown,
                    share={k: v / step for k, v in breakdown.items()},
                    per_rank=[dict(n_own=e["n_own"], halo=e["halo"], stage_bytes=e["stage_bytes"],
-                                  cpu_s_per_step=e["cpu"]) for e in everyone])
+                                  cpu_s_per_step=e["cpu"],
+                                  compute_s_per_step=e["timing"].get("rates", 0.0) - e["timing"].get("halo_refresh", 0.0))
+                             for e in everyone])
         print(json.dumps(row, indent=1))
         if args.out:
             with open(args.out, "a") as fh:

@@ -65,6 +65,7 @@ class RunConfig:
     checkpoints_kept: int = spec(2, "number of newest checkpoints kept in OUT/checkpoints", ge=1)
     balance_every: int = spec(50, "MPI: call the diffusive load balancer every this many steps (0: never)", ge=0)
     balance_threshold: float = spec(0.1, "MPI: rebalance when a rank's load exceeds the mean by this fraction", gt=0.0)
+    balance_by: str = spec("time", "MPI: the load the balancer evens out: measured compute time or particle count", choices=("time", "particles"))
 
 
 @dataclass(frozen=True)

@@ -105,17 +105,20 @@ class Model:
         self.domain: DistributedParticles | None = None
         self.balance_threshold = 0.1
         self.balance_every = 0
+        self.balance_by = "particles"
+        self._compute_mark = 0.0
         self.balance_seconds = 0.0
         self.timing: dict[str, float] = defaultdict(float)  # wall seconds by phase (benchmarks)
         self._alloc(store.data.shape[1])
         self.last_dt = math.nan
 
     # -- distribution over MPI ranks ---------------------------------------------------
-    def distribute(self, comm, balance_every: int = 0, threshold: float = 0.1) -> None:
+    def distribute(self, comm, balance_every: int = 0, threshold: float = 0.1, balance_by: str = "particles") -> None:
         """Keep this rank's slab of a model every rank built whole (METHOD 8.1). Slabs start
-        balanced by particle count; ``balance_every`` > 0 runs the diffusive balancer."""
+        balanced by particle count; ``balance_every`` > 0 runs the diffusive balancer on
+        ``balance_by`` ("particles" or measured "time")."""
         self.comm = comm
-        self.balance_every, self.balance_threshold = balance_every, threshold
+        self.balance_every, self.balance_threshold, self.balance_by = balance_every, threshold, balance_by
         if comm.size == 1:
             self.domain = None
             return
@@ -125,17 +128,29 @@ class Model:
         self.store.keep(slabs.owner(ix) == comm.rank)
         self.domain = DistributedParticles(comm, slabs)
 
-    def plane_histogram(self) -> np.ndarray:
-        """Owned particles per x cell plane, summed over the ranks."""
+    def plane_histogram(self, weight: float = 1.0) -> np.ndarray:
+        """Owned particles per x cell plane times ``weight`` (this rank's cost per particle),
+        summed over the ranks."""
         nx = self.grid.shape[0]
-        local = np.bincount(self.grid.cell_coords(self.store.positions)[0], minlength=nx)
+        local = np.bincount(self.grid.cell_coords(self.store.positions)[0], minlength=nx) * float(weight)
         return self.comm.allreduce(local, "sum")
 
     def balance(self) -> None:
-        """One call of the diffusive load balancer; particles move at the next migration."""
+        """One call of the diffusive load balancer; particles move at the next migration.
+
+        With ``balance_by == "time"`` a plane's load is its particles times the compute
+        seconds per particle its owner measured since the last call (halo waits excluded):
+        near walls a particle costs several times more than in the bulk. The decomposition
+        then depends on timings, the answer does not (it is the same on any decomposition)."""
         t0 = time.perf_counter()
         d = self.domain
-        d.slabs = d.slabs.diffused(self.plane_histogram(), self.balance_threshold)
+        weight = 1.0
+        if self.balance_by == "time":
+            compute = self.timing["rates"] - self.timing["halo_refresh"]
+            spent, self._compute_mark = compute - self._compute_mark, compute
+            ready = self.comm.allreduce(int(spent > 0.0 and self.store.n > 0), "min")
+            weight = spent / max(self.store.n, 1) if ready else 1.0
+        d.slabs = d.slabs.diffused(self.plane_histogram(weight), self.balance_threshold)
         self.balance_seconds += time.perf_counter() - t0
         self.timing["balance"] += time.perf_counter() - t0
 
@@ -183,6 +198,7 @@ class Model:
         capacity, and numba compiles another specialisation for each memory layout, whose
         vectorised sums round differently; fixed layouts keep the result independent of
         capacity, and hence of the number of MPI ranks."""
+        t_rates = time.perf_counter()
         st = self.store
         n = st.n
         if state.base is not st.data and state is not st.data:
@@ -217,6 +233,7 @@ class Model:
             self.timing["halo_refresh"] += time.perf_counter() - t0
         if gh.size:  # d(y)/dt = v and dv/dt flip sign: RK4 keeps each ghost its source's image
             MirrorPlane.mirror_columns(out, gh, src, flip_rows=(1, 4))
+        self.timing["rates"] += time.perf_counter() - t_rates
 
     def accept_stage(self, state: np.ndarray, start: np.ndarray) -> bool:
         d = state[0:3] - start[0:3]

@@ -86,7 +86,7 @@ class Simulation:
         self.comm = get_comm()
         if self.comm.size > 1:
             model.distribute(self.comm, balance_every=config.run.balance_every,
-                             threshold=config.run.balance_threshold)
+                             threshold=config.run.balance_threshold, balance_by=config.run.balance_by)
 
     # -- the global state for output (MPI: gathered on rank 0) ---------------------------
     def _view(self, store=None):
@@ -331,7 +331,8 @@ class Simulation:
                   "uninterrupted one bit for bit.", file=sys.stderr)
         restore_model(self.model, arrays, attrs, str(path))
         if self.comm.size > 1:  # the checkpoint holds every particle: split it over this run's ranks
-            self.model.distribute(self.comm, self.model.balance_every, self.model.balance_threshold)
+            self.model.distribute(self.comm, self.model.balance_every, self.model.balance_threshold,
+                                  self.model.balance_by)
             if self.comm.rank:  # counters are summed over the ranks: keep the restored total once
                 self.model.stats.clamp_events = 0
         return int(attrs["n_out"])
