@@ -15,12 +15,12 @@ Files are written under a temporary name and renamed (atomic).
 from __future__ import annotations
 
 import json
-from pathlib import Path
 
 import h5py
 import numpy as np
 
 from shipsph.files import atomic_path, write_text_atomic
+from shipsph.io.timeindex import TimeIndex
 
 VTK_VERTEX = 1
 
@@ -62,25 +62,11 @@ def read_vtkhdf(path) -> tuple[np.ndarray, dict, float | None]:
     return points, data, time
 
 
-class SeriesIndex:
-    """The ParaView ``.series`` time index, rewritten atomically after each snapshot."""
+class SeriesIndex(TimeIndex):
+    """The ParaView ``.series`` time index (JSON)."""
 
-    def __init__(self, path):
-        self.path = Path(path)
-        self.files: list[dict] = []
-
-    def add(self, filename: str, time: float) -> None:
-        self.files.append({"name": filename, "time": float(time)})
-        self._write()
-
-    def keep_until(self, time: float) -> None:
-        """Drop entries after ``time`` (a resumed run rewrites them)."""
-        self.files = [f for f in self.files if f["time"] <= time]
-        self._write()
-
-    def load(self) -> None:
-        if self.path.is_file():
-            self.files = json.loads(self.path.read_text())["files"]
+    def _read(self) -> list[dict]:
+        return json.loads(self.path.read_text())["files"]
 
     def _write(self) -> None:
         write_text_atomic(self.path, json.dumps({"file-series-version": "1.0", "files": self.files}, indent=1))

@@ -15,6 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from shipsph.files import atomic_path, write_text_atomic
+from shipsph.io.timeindex import TimeIndex
 
 _VTK_TYPES = {np.dtype("float64"): "Float64", np.dtype("float32"): "Float32", np.dtype("int64"): "Int64",
               np.dtype("int32"): "Int32", np.dtype("int8"): "Int8", np.dtype("uint8"): "UInt8"}
@@ -81,25 +82,12 @@ def read_vtu(path) -> tuple[np.ndarray, dict, float | None, dict]:
     return points, data, (float(_decode(tv)[0]) if tv is not None else None), cells
 
 
-class PvdIndex:
-    """A ParaView ``.pvd`` collection, rewritten atomically after each snapshot."""
+class PvdIndex(TimeIndex):
+    """A ParaView ``.pvd`` collection (XML)."""
 
-    def __init__(self, path):
-        self.path = Path(path)
-        self.files: list[dict] = []
-
-    def add(self, filename: str, time: float) -> None:
-        self.files.append({"name": filename, "time": float(time)})
-        self._write()
-
-    def keep_until(self, time: float) -> None:
-        self.files = [f for f in self.files if f["time"] <= time]
-        self._write()
-
-    def load(self) -> None:
-        if self.path.is_file():
-            root = ET.parse(self.path).getroot()
-            self.files = [{"name": d.get("file"), "time": float(d.get("timestep"))} for d in root.iter("DataSet")]
+    def _read(self) -> list[dict]:
+        root = ET.parse(self.path).getroot()
+        return [{"name": d.get("file"), "time": float(d.get("timestep"))} for d in root.iter("DataSet")]
 
     def _write(self) -> None:
         rows = "\n".join(f'  <DataSet timestep="{f["time"]!r}" part="0" file="{f["name"]}"/>' for f in self.files)
