@@ -2,5 +2,6 @@
 
 from shipsph.diagnostics.conservation import summary
 from shipsph.diagnostics.probes import centre_of_mass, column_top, pressure_at, surge_front
+from shipsph.diagnostics.vorticity import vorticity
 
-__all__ = ["summary", "surge_front", "column_top", "pressure_at", "centre_of_mass"]
+__all__ = ["summary", "surge_front", "column_top", "pressure_at", "centre_of_mass", "vorticity"]

@@ -24,7 +24,7 @@ from typing import Callable
 import numpy as np
 
 from shipsph.config import ConfigError
-from shipsph.diagnostics import summary
+from shipsph.diagnostics import summary, vorticity
 from shipsph.parallel import get_comm
 from shipsph.io import (
     CheckpointError,
@@ -135,6 +135,7 @@ class Simulation:
         """Write the particles (or those in ``mask``) in the configured format."""
         m = m or self.model
         m.refresh_derived()
+        omega = vorticity(m)  # the same (cell, id) order as the refreshed fields
         st, n = m.store, m.store.n
         sel = slice(None) if mask is None else mask
         fields = {
@@ -145,6 +146,7 @@ class Simulation:
             "mass": st["m"][sel],
             "gamma": m.gamma[:n][sel],
             "lambda_min": m.lmin[:n][sel],
+            "vorticity": omega.T[sel],
             "kind": st.kinds.astype(np.int32)[sel],
             "global_id": st.ids[sel],
         }

@@ -1,0 +1,35 @@
+"""Diagnostics of a state: the renormalised curl."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from shipsph import cases
+from shipsph.diagnostics import vorticity
+
+
+@pytest.mark.parametrize("case,args", [("dambreak3d", ["geometry.a_over_dx=6"]),
+                                       ("dambreak2d", ["geometry.a_over_dx=10"])])
+def test_curl_of_a_rigid_rotation_is_twice_omega_everywhere(case, args):
+    """Solid-body rotation u = Omega x (r - c) on a water column: omega = 2 Omega to
+    round-off on every particle, free-surface and corner particles included."""
+    sim = cases.build(case, args + ["run.progress=false"])
+    st = sim.model.store
+    dim = sim.model.scheme.dim
+    omega = np.array([0.3, -1.1, 0.7]) if dim == 3 else np.array([0.0, -1.1, 0.0])
+    c = st.positions.mean(axis=1)
+    st.velocities[...] = np.cross(omega, (st.positions - c[:, None]).T).T
+    w = vorticity(sim.model)
+    assert w.shape == (3, st.n)
+    scale = 2 * np.abs(omega).max()
+    assert np.abs(w - 2 * omega[:, None]).max() < 1e-10 * scale
+
+
+def test_curl_of_a_shear_flow():
+    sim = cases.build("dambreak3d", ["geometry.a_over_dx=6", "run.progress=false"])
+    st = sim.model.store
+    st.velocities[...] = 0.0
+    st.velocities[0] = 2.5 * st.positions[2]  # u = 2.5 z: omega_y = du/dz = 2.5
+    w = vorticity(sim.model)
+    assert np.allclose(w[1], 2.5, atol=1e-10) and np.allclose(w[[0, 2]], 0.0, atol=1e-10)
