@@ -33,3 +33,37 @@ def test_curl_of_a_shear_flow():
     st.velocities[0] = 2.5 * st.positions[2]  # u = 2.5 z: omega_y = du/dz = 2.5
     w = vorticity(sim.model)
     assert np.allclose(w[1], 2.5, atol=1e-10) and np.allclose(w[[0, 2]], 0.0, atol=1e-10)
+
+
+@pytest.mark.parametrize("case,args", [("hydrostatic2d", ["geometry.depth_over_dx=20"]),
+                                       ("hydrostatic3d", ["geometry.depth_over_dx=10", "geometry.width=0.5",
+                                                          "geometry.length=0.5"])])
+def test_free_surface_on_a_still_tank_is_exactly_the_top_layer(case, args):
+    from shipsph.diagnostics import free_surface
+
+    sim = cases.build(case, args + ["run.progress=false"])
+    flag, lam, normal = free_surface(sim.model)
+    st = sim.model.store
+    z = st["z"]
+    top = np.isclose(z, z.max())
+    assert np.array_equal(flag, top), (np.flatnonzero(flag & ~top)[:5], np.flatnonzero(top & ~flag)[:5])
+    # wall-completed lambda: ~1 next to walls and in the bulk, ~0.5 at the surface
+    deep = z < z.max() - 4.5 * sim.model.options.dx
+    assert lam[deep].min() > 0.9
+    assert np.all(normal[2, top] > 0.9)  # the normal points up
+
+
+def test_free_surface_of_a_collapsing_column_includes_its_front_face():
+    from shipsph.diagnostics import free_surface
+
+    sim = cases.build("dambreak2d", ["geometry.a_over_dx=20", "run.progress=false"])
+    flag, lam, normal = free_surface(sim.model)
+    st = sim.model.store
+    dx = sim.model.options.dx
+    x, z = st["x"], st["z"]
+    right = np.isclose(x, x.max())
+    top = np.isclose(z, z.max())
+    assert np.all(flag[right | top])
+    interior = (x < x.max() - 4.5 * dx) & (z < z.max() - 4.5 * dx)
+    assert not np.any(flag[interior])
+    assert np.all(normal[0, right & ~top] > 0.9)

@@ -1,7 +1,7 @@
 """Solid walls by the normal-flux boundary integral (seed eqs. 4-10; METHOD.md section 2)."""
 
 from shipsph.boundaries.clamp import clamp_to_walls, count_inside_walls
-from shipsph.boundaries.forces import body_forces, wall_pressure, wall_pressure_forces
+from shipsph.boundaries.forces import body_forces, wall_pressure, wall_pressure_forces, wall_wetness
 from shipsph.boundaries.normal_flux import WallOptions, add_wall_terms, flat_wall_gamma, gamma_at
 from shipsph.boundaries.symmetry import MirrorPlane
 from shipsph.boundaries.walls import WallElements, walls_from_mesh
@@ -19,4 +19,5 @@ __all__ = [
     "body_forces",
     "wall_pressure",
     "wall_pressure_forces",
+    "wall_wetness",
 ]

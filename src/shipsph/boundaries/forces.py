@@ -99,6 +99,28 @@ def _element_pressure(data, p, vol, pstart, shape, prm, wpos, wn, wcell, vis, ou
         out[k] = num / den if den > 0.0 else 0.0
 
 
+@parallel
+def _element_wetness(data, vol, pstart, shape, prm, wpos, wn, wcell, vis, out):
+    kid = int(prm[KID])
+    inv_h2, kc, r2max = prm[INV_H2], prm[KC], prm[R2]
+    nx, ny = shape[0], shape[1]
+    for k in prange(wpos.shape[1]):
+        xk, yk, zk = wpos[0, k], wpos[1, k], wpos[2, k]
+        x0, x1, y0, y1, z0, z1 = cell_window(wcell[k], shape)
+        den = 0.0
+        for jz in range(z0, z1):
+            for jy in range(y0, y1):
+                row = nx * (jy + ny * jz)
+                for j in range(pstart[row + x0], pstart[row + x1 + 1]):
+                    rx, ry, rz = xk - data[0, j], yk - data[1, j], zk - data[2, j]
+                    r2 = rx * rx + ry * ry + rz * rz
+                    if r2 >= r2max or rx * wn[0, k] + ry * wn[1, k] + rz * wn[2, k] < -vis:
+                        continue
+                    w, f = kernel_wf(kid, r2, inv_h2, kc)
+                    den += w * vol[j]
+        out[k] = den
+
+
 def wall_pressure(data, p, vol, cells, prm, walls, visibility: float | None) -> np.ndarray:
     """Shepard-interpolated pressure pbar_k [Pa] at every wall element (0 where dry)."""
     out = np.zeros(walls.n)
@@ -106,6 +128,17 @@ def wall_pressure(data, p, vol, cells, prm, walls, visibility: float | None) -> 
         vis = np.inf if visibility is None else float(visibility)
         _element_pressure(data, p, vol, cells.start, cells.grid.shape_array, prm, walls.pos, walls.normal,
                           walls.cells.cell, vis, out)
+    return out
+
+
+def wall_wetness(data, vol, cells, prm, walls, visibility: float | None) -> np.ndarray:
+    """sum_i W_ik V_i at every wall element: 1/2 under water next to a flat wall, about 1/4
+    at the waterline, 0 on dry wall."""
+    out = np.zeros(walls.n)
+    if walls.n:
+        vis = np.inf if visibility is None else float(visibility)
+        _element_wetness(data, vol, cells.start, cells.grid.shape_array, prm, walls.pos, walls.normal,
+                         walls.cells.cell, vis, out)
     return out
 
 
