@@ -67,3 +67,39 @@ def test_free_surface_of_a_collapsing_column_includes_its_front_face():
     interior = (x < x.max() - 4.5 * dx) & (z < z.max() - 4.5 * dx)
     assert not np.any(flag[interior])
     assert np.all(normal[0, right & ~top] > 0.9)
+
+
+@pytest.mark.parametrize("case,args", [("hydrostatic2d", ["geometry.depth_over_dx=20"]),
+                                       ("hydrostatic3d", ["geometry.depth_over_dx=10", "geometry.width=0.5",
+                                                          "geometry.length=0.5"])])
+def test_elevation_of_still_water_is_zero_within_a_tenth_of_dx(case, args):
+    """The colour-function eta over the whole tank, wall columns included (measured:
+    0.008 dx in 2D, 0.031 dx in 3D); without the wall gamma the wall columns are off by ~dx."""
+    from shipsph.diagnostics import elevation
+
+    sim = cases.build(case, args + ["run.progress=false"])
+    dx = sim.model.options.dx
+    g = sim.config.geometry
+    xs = np.linspace(0.25 * dx, g.length - 0.25 * dx, 23)
+    ys = np.linspace(0.25 * dx, g.width - 0.25 * dx, 7)
+    eta = elevation(sim.model, xs, ys, g.depth)
+    assert np.all(np.isfinite(eta))
+    assert np.abs(eta).max() < 0.1 * dx
+    raw = elevation(sim.model, xs, ys, g.depth, wall_gamma=False)
+    # the wall bias the gamma division removes: wall columns off by ~dx, corners never reach 1/2
+    assert np.isnan(raw).any() or np.nanmax(np.abs(raw)) > 0.5 * dx
+
+
+def test_elevation_follows_a_tilted_surface():
+    """Set the standing wave's initial surface by moving particles: eta tracks it."""
+    from shipsph.diagnostics import elevation
+
+    sim = cases.build("hydrostatic2d", ["geometry.depth_over_dx=20", "run.progress=false"])
+    st = sim.model.store
+    dx = sim.model.options.dx
+    L, H = sim.config.geometry.length, sim.config.geometry.depth
+    slope = 0.05
+    st["z"][...] = st["z"] * (1.0 + slope * (st["x"] - 0.5 * L) / H)  # stretch the column: z_fs = H + slope (x - L/2)
+    xs = np.linspace(0.3 * L, 0.7 * L, 9)
+    eta = elevation(sim.model, xs, None, H)
+    assert np.abs(eta - slope * (xs - 0.5 * L)).max() < 0.25 * dx
