@@ -117,3 +117,32 @@ def test_initial_near_wall_accelerations_match_the_method_prototype(gamma, expec
         assert np.mean(k[5][sel]) / 9.81 == pytest.approx(want, abs=0.006)
     if gamma:
         assert np.mean(m.gamma[: m.store.n][mid & (np.abs(z - 0.5 * dx) < 1e-9)]) == pytest.approx(0.703, abs=0.002)
+
+
+@pytest.mark.parametrize("name", ["gaussian", "wendland"])
+def test_parallelogram_elements_match_the_flat_wall_like_triangles(name):
+    """Box tanks use one square node per (dx/2)^2 instead of four triangles: gamma by the
+    quadrature still within 1 % of the flat-wall value, and the plain sum of W S over the
+    nodes within 0.5 % of the integral of W over the plane (METHOD 2.5 check 6)."""
+    from shipsph.geometry import QuadMesh, box_tank_quads
+
+    k = make_kernel(name, 1.33 * DX if name == "gaussian" else 2.0 * DX, 3)
+    L = 3 * k.radius
+    plate = QuadMesh(np.array([[-L, -L, 0], [-L, L, 0], [L, L, 0], [L, -L, 0.0]]), np.array([[0, 1, 2, 3]]))
+    walls = walls_from_mesh(plate, DX / 2)
+    assert np.allclose(walls.normal[2], -1.0) and np.all(walls.quad == 1)
+    assert walls.n == int(round((2 * L / (DX / 2)) ** 2)) or walls.n == int(np.ceil(2 * L / (DX / 2))) ** 2
+    d = np.array([0.1, 0.25, 0.5, 0.75, 1.0, 1.5, 2.0]) * k.h
+    pts = np.zeros((3, d.size))
+    pts[0], pts[1], pts[2] = 0.123 * DX, 0.311 * DX, d
+    np.testing.assert_allclose(gamma_at(pts, walls, k), flat_wall_gamma(d, k), rtol=0.01)
+    # sum_k W_ik S_k vs 2 pi int_d^R W(s) s ds for a particle at dx/2
+    s = np.linspace(0.5 * DX, k.radius, 20001)
+    exact = np.trapezoid(2 * np.pi * k.w(s) * s, s)
+    p = np.array([0.123 * DX, 0.311 * DX, 0.5 * DX])
+    r = np.linalg.norm(walls.pos - p[:, None], axis=0)
+    got = np.sum(k.w(r) * walls.area * (r < k.radius))
+    assert got == pytest.approx(exact, rel=0.005)
+    tank = walls_from_mesh(box_tank_quads(0.3, 0.2, 0.25, DX / 2), DX / 2)
+    assert tank.area.sum() == pytest.approx(0.3 * 0.2 + 2 * 0.25 * (0.3 + 0.2), rel=1e-12)
+    assert np.abs(tank.total_flux_vector() - [0, 0, -0.3 * 0.2]).max() < 1e-13

@@ -65,7 +65,7 @@ def _g_of_s(s, mass, inv_ds, omega, dim):
 
 
 @device
-def _gamma_element(dim, xi, yi, zi, k, wpos, wn, area, corners, size, dn, s, mass, inv_ds, omega):
+def _gamma_element(dim, xi, yi, zi, k, wpos, wn, area, corners, size, quad, dn, s, mass, inv_ds, omega):
     """Contribution of element k to gamma_i - 1, sub-sampled when i is close to it."""
     # The level thresholds carry a relative tolerance: lattice particles sit exactly at
     # d = dx/2 from elements of size dx/2, and a level chosen by round-off would differ
@@ -87,6 +87,16 @@ def _gamma_element(dim, xi, yi, zi, k, wpos, wn, area, corners, size, dn, s, mas
             acc += _g_of_s(sc, mass, inv_ds, omega, dim)
         return dn * acc * area[k] / m
     e2x, e2y, e2z = corners[6, k] - ax, corners[7, k] - ay, corners[8, k] - az
+    if quad[k]:  # parallelogram: the m x m midpoints
+        for a in range(m):
+            for b in range(m):
+                ta = (a + 0.5) / m
+                tb = (b + 0.5) / m
+                cx = ax + ta * e1x + tb * e2x - xi
+                cy = ay + ta * e1y + tb * e2y - yi
+                cz = az + ta * e1z + tb * e2z - zi
+                acc += _g_of_s(math.sqrt(cx * cx + cy * cy + cz * cz), mass, inv_ds, omega, dim)
+        return dn * acc * area[k] / (m * m)
     for a in range(m):
         for b in range(m - a):
             for up in range(2):
@@ -105,7 +115,7 @@ def _gamma_element(dim, xi, yi, zi, k, wpos, wn, area, corners, size, dn, s, mas
 
 @parallel
 def _wall_terms(
-    targets, data, p, cell, shape, prm, wpos, wn, wvel, area, corners, size, wstart,
+    targets, data, p, cell, shape, prm, wpos, wn, wvel, area, corners, size, quad, wstart,
     mass, inv_ds, omega, use_gamma, vis, gamma_min, drho, gradp, gamma,
 ):
     kid = int(prm[KID])
@@ -145,7 +155,7 @@ def _wall_terms(
                     pz += ps * nkz
                     if use_gamma:
                         gam += _gamma_element(
-                            dim, xi, yi, zi, k, wpos, wn, area, corners, size, dn,
+                            dim, xi, yi, zi, k, wpos, wn, area, corners, size, quad, dn,
                             math.sqrt(r2), mass, inv_ds, omega,
                         )
         drho[i] -= rhoi * divw
@@ -167,13 +177,13 @@ def add_wall_terms(data, p, cells, prm, walls, table: GammaTable, opts: WallOpti
     vis = np.inf if opts.visibility is None else float(opts.visibility)
     _wall_terms(
         targets, data, p, cells.cell, cells.grid.shape_array, prm, walls.pos, walls.normal, walls.vel,
-        walls.area, walls.corners, walls.size, walls.cells.start, table.mass, table.inv_ds,
+        walls.area, walls.corners, walls.size, walls.quad, walls.cells.start, table.mass, table.inv_ds,
         table.omega, bool(opts.gamma), vis, float(opts.gamma_min), drho, gradp, gamma,
     )
 
 
 @serial
-def _gamma_points(pts, wpos, wn, area, corners, size, dim, r2max, mass, inv_ds, omega, out):
+def _gamma_points(pts, wpos, wn, area, corners, size, quad, dim, r2max, mass, inv_ds, omega, out):
     for i in range(pts.shape[1]):
         xi, yi, zi = pts[0, i], pts[1, i], pts[2, i]
         g = 0.0
@@ -183,7 +193,7 @@ def _gamma_points(pts, wpos, wn, area, corners, size, dim, r2max, mass, inv_ds, 
             if r2 >= r2max:
                 continue
             dn = rx * wn[0, k] + ry * wn[1, k] + rz * wn[2, k]
-            g += _gamma_element(dim, xi, yi, zi, k, wpos, wn, area, corners, size, dn,
+            g += _gamma_element(dim, xi, yi, zi, k, wpos, wn, area, corners, size, quad, dn,
                                 math.sqrt(r2), mass, inv_ds, omega)
         out[i] = 1.0 + g
 
@@ -195,7 +205,7 @@ def gamma_at(points: np.ndarray, walls, kernel: Kernel) -> np.ndarray:
     out = np.empty(points.shape[1])
     _gamma_points(
         np.ascontiguousarray(points, dtype=float), walls.pos, walls.normal, walls.area, walls.corners,
-        walls.size, kernel.dim, kernel.radius**2, table.mass, table.inv_ds, table.omega, out,
+        walls.size, walls.quad, kernel.dim, kernel.radius**2, table.mass, table.inv_ds, table.omega, out,
     )
     return out
 

@@ -26,10 +26,13 @@ class WallElements:
     dim: int
     cells: CellList | None = field(default=None)
     body: np.ndarray | None = None  # (nk,) int32: 0 the tank, 1, 2, ... the bodies (forces are per body)
+    quad: np.ndarray | None = None  # (nk,) uint8: 1 for a parallelogram a, a + e1, a + e2 (corners a, b, d)
 
     def __post_init__(self):
         if self.body is None:
             self.body = np.zeros(self.area.size, dtype=np.int32)
+        if self.quad is None:
+            self.quad = np.zeros(self.area.size, dtype=np.uint8)
 
     @property
     def n(self) -> int:
@@ -44,6 +47,7 @@ class WallElements:
         self.area = np.ascontiguousarray(self.area[perm])
         self.size = np.ascontiguousarray(self.size[perm])
         self.body = np.ascontiguousarray(self.body[perm])
+        self.quad = np.ascontiguousarray(self.quad[perm])
 
     @property
     def n_bodies(self) -> int:
@@ -52,14 +56,15 @@ class WallElements:
     def subset(self, mask: np.ndarray) -> "WallElements":
         """The elements where ``mask`` holds (e.g. dropping those behind a symmetry plane)."""
         return WallElements(self.pos[:, mask], self.normal[:, mask], self.area[mask], self.vel[:, mask],
-                            self.corners[:, mask], self.size[mask], self.dim, body=self.body[mask])
+                            self.corners[:, mask], self.size[mask], self.dim, body=self.body[mask],
+                            quad=self.quad[mask])
 
     @staticmethod
     def concatenate(parts) -> "WallElements":
         parts = list(parts)
         cat = lambda name, axis: np.ascontiguousarray(np.concatenate([getattr(p, name) for p in parts], axis=axis))  # noqa: E731
         return WallElements(cat("pos", 1), cat("normal", 1), cat("area", 0), cat("vel", 1), cat("corners", 1),
-                            cat("size", 0), parts[0].dim, body=cat("body", 0))
+                            cat("size", 0), parts[0].dim, body=cat("body", 0), quad=cat("quad", 0))
 
     @classmethod
     def empty(cls, dim: int) -> "WallElements":
@@ -83,6 +88,9 @@ def walls_from_mesh(mesh, max_edge: float, fluid_inside: bool = True, velocity=(
     if not fluid_inside:
         normals = -normals
     corners = fine.corners  # (nf, ncorner, 3)
+    is_quad = corners.shape[1] == 4
+    if is_quad:  # a parallelogram is a, b = a + e1, d = a + e2
+        corners = corners[:, [0, 1, 3]]
     nf = corners.shape[0]
     c9 = np.zeros((nf, 3, 3))
     c9[:, : corners.shape[1]] = corners
@@ -96,4 +104,5 @@ def walls_from_mesh(mesh, max_edge: float, fluid_inside: bool = True, velocity=(
         size=np.ascontiguousarray(fine.longest_edges),
         dim=mesh.dim,
         body=np.full(nf, body, dtype=np.int32),
+        quad=np.full(nf, int(is_quad), dtype=np.uint8),
     )

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 from shipsph.cases.common import G, Fluid, build_model
 from shipsph.config import Config, ConfigError, NumericsConfig, RunConfig, spec
 from shipsph.diagnostics import surge_front
-from shipsph.geometry import box_tank, lattice_box, rectangle_tank
+from shipsph.geometry import box_tank_quads, lattice_box, rectangle_tank
 from shipsph.simulation import Simulation
 
 MARTIN_MOYCE_A = 0.05715  # 2.25 in [m]
@@ -45,7 +45,7 @@ def _build(cfg: Config, dim: int) -> Simulation:
         raise ConfigError(f"geometry.column_height = {g.column_height} a exceeds geometry.wall_height = {g.wall_height} a.")
     pos = lattice_box([0, 0, 0], [a, width, height], dx, dim)
     L, Hw = g.tank_length * a, g.wall_height * a
-    mesh = rectangle_tank(L, Hw) if dim == 2 else box_tank(L, width, Hw, 0.5 * dx)
+    mesh = rectangle_tank(L, Hw) if dim == 2 else box_tank_quads(L, width, Hw, 0.5 * dx)
     model = build_model(cfg, dim=dim, dx=dx, fluid=Fluid(pos, height), tank_mesh=mesh,
                         domain_lo=[0, 0, 0], domain_hi=[L, width, Hw], u_ref=math.sqrt(G * a))
     return Simulation(model, cfg, {"front_x": front_probe(model.kernel.radius)})

@@ -20,7 +20,7 @@ from shipsph.config import Config, ConfigError, NumericsConfig, RunConfig, Start
 from shipsph.diagnostics import column_top
 from shipsph.geometry import (
     GeometryError,
-    box_tank,
+    box_tank_quads,
     check_units,
     distance_to_mesh,
     fill_box_around,
@@ -52,9 +52,13 @@ class HullGeometry:
 
 def _hull_mesh(g: HullGeometry, dx: float):
     if g.hull == "wigley":
-        nx = max(80, 2 * int(math.ceil(g.length / dx)))  # volume within 0.1 % of (4/9) L B T
-        nz = max(24, 4 * int(math.ceil(g.draft / dx)))
-        return wigley_hull(g.length if g.length > 0 else 1.0, g.beam, g.draft, g.freeboard, nx=nx, nz=nz), "wigley"
+        # panels of wall-element size (edges <= dx/2 with the diagonal): no refinement needed,
+        # 16 elements per dx^2 like the tank walls; the volume is within 0.1 % of (4/9) L B T
+        L = g.length if g.length > 0 else 1.0
+        nx = max(80, int(math.ceil(L / (0.35 * dx))))
+        nz = max(24, int(math.ceil(g.draft * math.hypot(1.0, g.beam / g.draft) / (0.35 * dx))))  # edges along the flare
+        nyd = max(1, int(math.ceil(g.beam / (0.35 * dx))))
+        return wigley_hull(L, g.beam, g.draft, g.freeboard, nx=nx, nz=nz, clustered=False, ny_deck=nyd), "wigley"
     path = Path(g.hull)
     try:
         mesh = read_mesh(path)
@@ -86,7 +90,7 @@ def build_hullstatic(cfg: Config) -> Simulation:
     wall_h = float(hull.bounds[1][2])
     lo_y = 0.0 if g.symmetry else -hw
     pos = fill_box_around([0.0, lo_y, 0.0], [Lt, hw, wall_h], dx, H, (hull,))
-    tank = box_tank(Lt, 2 * hw, wall_h, 0.5 * dx).translated([0.0, -hw, 0.0])
+    tank = box_tank_quads(Lt, 2 * hw, wall_h, 0.5 * dx).translated([0.0, -hw, 0.0])
     walls = WallElements.concatenate([walls_from_mesh(tank, 0.5 * dx, fluid_inside=True, body=0),
                                       walls_from_mesh(hull, 0.5 * dx, fluid_inside=False, body=1)])
     radius = cfg.numerics.h_over_dx * dx * (3.0 if cfg.numerics.kernel == "gaussian" else 2.0)

@@ -10,7 +10,7 @@ import numpy as np
 from shipsph.cases.common import G, Fluid, build_model, hydrostatic_error, time_unit
 from shipsph.config import Config, ConfigError, NumericsConfig, RunConfig, spec
 from shipsph.diagnostics import centre_of_mass, column_top
-from shipsph.geometry import box_tank, lattice_box, rectangle_tank
+from shipsph.geometry import box_tank_quads, lattice_box, rectangle_tank
 from shipsph.simulation import Simulation
 
 
@@ -33,7 +33,7 @@ def _tank(cfg: Config, dim: int) -> Simulation:
             raise ConfigError(f"geometry.{name} = {getattr(g, name)} m is smaller than two particle spacings ({2*dx:g} m).")
     hi = [g.length, g.width if dim == 3 else 0.0, g.depth]
     pos = lattice_box([0, 0, 0], hi, dx, dim)
-    mesh = rectangle_tank(g.length, g.wall_height) if dim == 2 else box_tank(g.length, g.width, g.wall_height, 0.5 * dx)
+    mesh = rectangle_tank(g.length, g.wall_height) if dim == 2 else box_tank_quads(g.length, g.width, g.wall_height, 0.5 * dx)
     top = [g.length, g.width if dim == 3 else 0.0, g.wall_height]
     model = build_model(cfg, dim=dim, dx=dx, fluid=Fluid(pos, g.depth), tank_mesh=mesh,
                         domain_lo=[0, 0, 0], domain_hi=top, u_ref=math.sqrt(G * g.depth))

@@ -40,13 +40,16 @@ def _quads_to_triangles(P: np.ndarray) -> np.ndarray:
 
 
 def wigley_hull(length: float = 1.0, beam: float = 0.1, draft: float = 0.0625, freeboard: float = 0.05,
-                nx: int = 80, nz: int = 24) -> TriangleMesh:
+                nx: int = 80, nz: int = 24, clustered: bool = True, ny_deck: int = 1) -> TriangleMesh:
     """Closed Wigley hull, x in [-L/2, L/2], keel at z = -T, waterline z = 0, deck z = freeboard;
-    normals outward. nx panels along the length (cosine-clustered at the ends), nz below
-    the waterline (plus a proportional number above)."""
+    normals outward. nx panels along the length, nz below the waterline (plus a proportional
+    number above); ``clustered``: cosine spacing towards the stem, stern and waterline (an
+    accurate geometry with few panels), else uniform (panels already of wall-element size);
+    ny_deck panels across the deck."""
     s = np.linspace(-1.0, 1.0, nx + 1)
-    x = 0.5 * length * np.sin(0.5 * math.pi * s)  # clustered towards the stem and stern
-    zb = np.sort(-draft * (1.0 - np.sin(np.linspace(0.0, 0.5 * math.pi, nz + 1))))
+    x = 0.5 * length * (np.sin(0.5 * math.pi * s) if clustered else s)
+    u = np.linspace(0.0, 1.0, nz + 1)
+    zb = np.sort(-draft * (1.0 - (np.sin(0.5 * math.pi * u) if clustered else u)))
     nfb = max(1, int(math.ceil(freeboard / draft * nz))) if freeboard > 0 else 0
     z = np.concatenate([zb, np.linspace(0.0, freeboard, nfb + 1)[1:]]) if nfb else zb
     X, Z = np.meshgrid(x, z, indexing="ij")
@@ -56,7 +59,8 @@ def wigley_hull(length: float = 1.0, beam: float = 0.1, draft: float = 0.0625, f
     tris = [_quads_to_triangles(port)[:, ::-1], _quads_to_triangles(starboard)]
     if freeboard > 0:
         top_p, top_s = port[:, -1], starboard[:, -1]
-        deck = np.stack([top_s, top_p], axis=1)  # (ni, 2, 3)
+        w = np.linspace(0.0, 1.0, ny_deck + 1)[None, :, None]
+        deck = top_s[:, None, :] * (1.0 - w) + top_p[:, None, :] * w  # (ni, ny_deck + 1, 3)
         tris.append(_quads_to_triangles(deck))  # (x, then starboard -> port): normals +z
     tri = np.concatenate(tris)
     area = np.linalg.norm(np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0]), axis=1)

@@ -124,6 +124,70 @@ class TriangleMesh:
 
 
 @dataclass(frozen=True)
+class QuadMesh:
+    """Planar parallelograms: vertices (nv, 3), faces (nf, 4) counter-clockwise (a, b, c, d)
+    with c = b + d - a. For flat walls one parallelogram node replaces the four triangles
+    of a square with a quarter of the nodes: box tanks need 4
+    nodes per dx^2 instead of 16 (the quadrature of a flat wall is the midpoint rule)."""
+
+    vertices: np.ndarray
+    faces: np.ndarray
+
+    dim = 3
+
+    @property
+    def corners(self) -> np.ndarray:
+        """(nf, 4, 3)."""
+        return self.vertices[self.faces]
+
+    @property
+    def cross(self) -> np.ndarray:
+        c = self.corners
+        return np.cross(c[:, 1] - c[:, 0], c[:, 3] - c[:, 0])
+
+    @property
+    def areas(self) -> np.ndarray:
+        return np.linalg.norm(self.cross, axis=1)
+
+    @property
+    def normals(self) -> np.ndarray:
+        x = self.cross
+        return x / np.linalg.norm(x, axis=1, keepdims=True)
+
+    @property
+    def centroids(self) -> np.ndarray:
+        return self.corners.mean(axis=1)
+
+    @property
+    def longest_edges(self) -> np.ndarray:
+        """The longer diagonal: the element's extent for the gamma sub-sampling."""
+        c = self.corners
+        return np.maximum(np.linalg.norm(c[:, 2] - c[:, 0], axis=1), np.linalg.norm(c[:, 3] - c[:, 1], axis=1))
+
+    @property
+    def sides(self) -> np.ndarray:
+        c = self.corners
+        return np.maximum(np.linalg.norm(c[:, 1] - c[:, 0], axis=1), np.linalg.norm(c[:, 3] - c[:, 0], axis=1))
+
+    def refined(self, max_edge: float) -> "QuadMesh":
+        """Split every parallelogram into k x k until both sides are <= max_edge."""
+        c = self.corners
+        e1, e2 = c[:, 1] - c[:, 0], c[:, 3] - c[:, 0]
+        k1 = np.maximum(1, np.ceil(np.linalg.norm(e1, axis=1) / max_edge - 1e-12)).astype(int)
+        k2 = np.maximum(1, np.ceil(np.linalg.norm(e2, axis=1) / max_edge - 1e-12)).astype(int)
+        out = []
+        for a, u, v, n1, n2 in zip(c[:, 0], e1, e2, k1, k2):
+            i, j = np.meshgrid(np.arange(n1), np.arange(n2), indexing="ij")
+            p00 = a + (i.ravel()[:, None] / n1) * u + (j.ravel()[:, None] / n2) * v
+            out.append(np.stack([p00, p00 + u / n1, p00 + u / n1 + v / n2, p00 + v / n2], axis=1))
+        q = np.concatenate(out) if out else c[:0]
+        return QuadMesh(q.reshape(-1, 3), np.arange(q.shape[0] * 4).reshape(-1, 4))
+
+    def translated(self, offset) -> "QuadMesh":
+        return QuadMesh(self.vertices + np.asarray(offset, dtype=float), self.faces)
+
+
+@dataclass(frozen=True)
 class SegmentMesh:
     """2D boundary in the x-z plane: vertices (nv, 3) with y = 0, faces (nf, 2).
 

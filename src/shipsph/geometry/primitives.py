@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from shipsph.geometry.mesh import SegmentMesh, TriangleMesh
+from shipsph.geometry.mesh import QuadMesh, SegmentMesh, TriangleMesh
 
 
 def rectangle_tank(length: float, height: float) -> SegmentMesh:
@@ -47,3 +47,20 @@ def box_tank(lx: float, ly: float, lz: float, max_edge: float) -> TriangleMesh:
     ]
     tri = np.concatenate(faces)
     return TriangleMesh(tri.reshape(-1, 3), np.arange(tri.shape[0] * 3).reshape(-1, 3))
+
+
+def box_tank_quads(lx: float, ly: float, lz: float, max_edge: float) -> QuadMesh:
+    """The open-top box of ``box_tank`` as squares of side <= max_edge (normals out of the water)."""
+    X, Y, Z = np.eye(3)
+    faces = []
+    for origin, e1, e2 in (
+        ([0, 0, 0], ly * Y, lx * X),  # bottom, normal -z
+        ([0, 0, 0], lx * X, lz * Z),  # y = 0, normal -y
+        ([0, ly, 0], lz * Z, lx * X),  # y = ly, normal +y
+        ([0, 0, 0], lz * Z, ly * Y),  # x = 0, normal -x
+        ([lx, 0, 0], ly * Y, lz * Z),  # x = lx, normal +x
+    ):
+        o, e1, e2 = (np.asarray(a, dtype=float) for a in (origin, e1, e2))
+        faces.append(np.stack([o, o + e1, o + e1 + e2, o + e2])[None])
+    quad = np.concatenate(faces)
+    return QuadMesh(quad.reshape(-1, 3), np.arange(quad.shape[0] * 4).reshape(-1, 4)).refined(max_edge)

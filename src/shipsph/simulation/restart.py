@@ -12,7 +12,7 @@ import numpy as np
 
 from shipsph.io import CheckpointError
 
-WALL_FIELDS = ("pos", "normal", "area", "vel", "corners", "size", "body")
+WALL_FIELDS = ("pos", "normal", "area", "vel", "corners", "size", "body", "quad")
 
 
 def model_arrays(model) -> tuple[dict, dict]:
