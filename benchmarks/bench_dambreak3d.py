@@ -22,7 +22,7 @@ import numpy as np
 from shipsph import cases
 from shipsph.backend import set_threads
 from shipsph.boundaries import add_wall_terms
-from shipsph.neighbours import build_cell_list, count_neighbours
+from shipsph.neighbours import count_neighbours
 from shipsph.physics import compute_fluid_rates, compute_gradients, pack_params
 
 

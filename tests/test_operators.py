@@ -85,7 +85,7 @@ def test_viscosity_decelerates_approaching_particle_and_ignores_translation():
     st, cells, k, sp, prm = lattice_setup(12, 2, DX)
     vol = st["m"] / st["rho"]
     p = np.zeros(st.n)
-    grad, lmin = np.zeros((3, st.n)), np.zeros(st.n)
+    grad = np.zeros((3, st.n))
     centre = int(np.argmin(np.sum((st.positions - np.array([[0.6], [0], [0.6]])) ** 2, axis=0)))
     drho, gradp, visc = np.zeros(st.n), np.zeros((3, st.n)), np.zeros((3, st.n))
     st.velocities[0, :] = 0.7  # uniform translation

@@ -6,7 +6,6 @@ validation/metrics.py, which also produce the long-run reports in validation/REA
 
 from __future__ import annotations
 
-import math
 import sys
 from pathlib import Path
 

@@ -37,7 +37,7 @@ from shipsph.integrate import RK4
 from shipsph.neighbours import CellGrid, build_cell_list
 from shipsph.parallel import SerialComm, Slabs
 from shipsph.parallel.halo import DistributedParticles
-from shipsph.particles import FLUID, GHOST, ParticleStore
+from shipsph.particles import FLUID, ParticleStore
 from shipsph.physics import (
     SchemeParams,
     compute_fluid_rates,
