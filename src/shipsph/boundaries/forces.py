@@ -75,7 +75,8 @@ def body_forces(data, p, vol, cells, prm, walls, visibility: float | None, targe
 
 
 @parallel
-def _element_pressure(data, p, vol, pstart, shape, prm, wpos, wn, wcell, vis, out):
+def _element_sums(data, p, vol, pstart, shape, prm, wpos, wn, wcell, vis, num_out, den_out):
+    """Per wall element: num = sum_i (p_i + rho_i g.(r_k - r_i)) W_ik V_i, den = sum_i W_ik V_i."""
     kid = int(prm[KID])
     inv_h2, kc, r2max = prm[INV_H2], prm[KC], prm[R2]
     gxx, gyy, gzz = prm[GX], prm[GY], prm[GZ]
@@ -96,50 +97,29 @@ def _element_pressure(data, p, vol, pstart, shape, prm, wpos, wn, wcell, vis, ou
                     wv = w * vol[j]
                     num += (p[j] + data[6, j] * (gxx * rx + gyy * ry + gzz * rz)) * wv
                     den += wv
-        out[k] = num / den if den > 0.0 else 0.0
+        num_out[k] = num
+        den_out[k] = den
 
 
-@parallel
-def _element_wetness(data, vol, pstart, shape, prm, wpos, wn, wcell, vis, out):
-    kid = int(prm[KID])
-    inv_h2, kc, r2max = prm[INV_H2], prm[KC], prm[R2]
-    nx, ny = shape[0], shape[1]
-    for k in prange(wpos.shape[1]):
-        xk, yk, zk = wpos[0, k], wpos[1, k], wpos[2, k]
-        x0, x1, y0, y1, z0, z1 = cell_window(wcell[k], shape)
-        den = 0.0
-        for jz in range(z0, z1):
-            for jy in range(y0, y1):
-                row = nx * (jy + ny * jz)
-                for j in range(pstart[row + x0], pstart[row + x1 + 1]):
-                    rx, ry, rz = xk - data[0, j], yk - data[1, j], zk - data[2, j]
-                    r2 = rx * rx + ry * ry + rz * rz
-                    if r2 >= r2max or rx * wn[0, k] + ry * wn[1, k] + rz * wn[2, k] < -vis:
-                        continue
-                    w, f = kernel_wf(kid, r2, inv_h2, kc)
-                    den += w * vol[j]
-        out[k] = den
+def _shepard_sums(data, p, vol, cells, prm, walls, visibility):
+    num, den = np.zeros(walls.n), np.zeros(walls.n)
+    if walls.n:
+        vis = np.inf if visibility is None else float(visibility)
+        _element_sums(data, p, vol, cells.start, cells.grid.shape_array, prm, walls.pos, walls.normal,
+                      walls.cells.cell, vis, num, den)
+    return num, den
 
 
 def wall_pressure(data, p, vol, cells, prm, walls, visibility: float | None) -> np.ndarray:
     """Shepard-interpolated pressure pbar_k [Pa] at every wall element (0 where dry)."""
-    out = np.zeros(walls.n)
-    if walls.n:
-        vis = np.inf if visibility is None else float(visibility)
-        _element_pressure(data, p, vol, cells.start, cells.grid.shape_array, prm, walls.pos, walls.normal,
-                          walls.cells.cell, vis, out)
-    return out
+    num, den = _shepard_sums(data, p, vol, cells, prm, walls, visibility)
+    return np.divide(num, den, out=np.zeros_like(num), where=den > 0.0)
 
 
 def wall_wetness(data, vol, cells, prm, walls, visibility: float | None) -> np.ndarray:
     """sum_i W_ik V_i at every wall element: 1/2 under water next to a flat wall, about 1/4
     at the waterline, 0 on dry wall."""
-    out = np.zeros(walls.n)
-    if walls.n:
-        vis = np.inf if visibility is None else float(visibility)
-        _element_wetness(data, vol, cells.start, cells.grid.shape_array, prm, walls.pos, walls.normal,
-                         walls.cells.cell, vis, out)
-    return out
+    return _shepard_sums(data, np.zeros(vol.size), vol, cells, prm, walls, visibility)[1]
 
 
 def wall_pressure_forces(pbar: np.ndarray, walls, weight=None) -> np.ndarray:

@@ -14,10 +14,10 @@ from dataclasses import dataclass
 import numpy as np
 
 
-@dataclass(frozen=True)
-class TriangleMesh:
-    """vertices (nv, 3) [m], faces (nf, 3) vertex indices, counter-clockwise seen from
-    the side the normal points to."""
+class _PlanarFaces:
+    """What segment, triangle and parallelogram meshes share: corners, centroids,
+    translation, and (3D) unit normals from ``cross``, the edge cross product. Subclasses
+    define ``areas`` and ``cross`` (or their own ``normals``)."""
 
     vertices: np.ndarray
     faces: np.ndarray
@@ -26,17 +26,8 @@ class TriangleMesh:
 
     @property
     def corners(self) -> np.ndarray:
-        """(nf, 3 corners, 3 coords)."""
+        """(nf, corners per face, 3 coords)."""
         return self.vertices[self.faces]
-
-    @property
-    def cross(self) -> np.ndarray:
-        c = self.corners
-        return np.cross(c[:, 1] - c[:, 0], c[:, 2] - c[:, 0])
-
-    @property
-    def areas(self) -> np.ndarray:
-        return 0.5 * np.linalg.norm(self.cross, axis=1)
 
     @property
     def normals(self) -> np.ndarray:
@@ -46,6 +37,27 @@ class TriangleMesh:
     @property
     def centroids(self) -> np.ndarray:
         return self.corners.mean(axis=1)
+
+    def translated(self, offset):
+        return type(self)(self.vertices + np.asarray(offset, dtype=float), self.faces)
+
+
+@dataclass(frozen=True)
+class TriangleMesh(_PlanarFaces):
+    """vertices (nv, 3) [m], faces (nf, 3) vertex indices, counter-clockwise seen from
+    the side the normal points to."""
+
+    vertices: np.ndarray
+    faces: np.ndarray
+
+    @property
+    def cross(self) -> np.ndarray:
+        c = self.corners
+        return np.cross(c[:, 1] - c[:, 0], c[:, 2] - c[:, 0])
+
+    @property
+    def areas(self) -> np.ndarray:
+        return 0.5 * np.linalg.norm(self.cross, axis=1)
 
     @property
     def longest_edges(self) -> np.ndarray:
@@ -79,9 +91,6 @@ class TriangleMesh:
             out.append(c)
         tri = np.concatenate(out) if out else corners[:0]
         return TriangleMesh(tri.reshape(-1, 3), np.arange(tri.shape[0] * 3).reshape(-1, 3))
-
-    def translated(self, offset) -> "TriangleMesh":
-        return TriangleMesh(self.vertices + np.asarray(offset, dtype=float), self.faces)
 
     def scaled(self, factor, about=(0.0, 0.0, 0.0)) -> "TriangleMesh":
         """Scale by a factor (or three per-axis factors) about a point; a negative
@@ -124,21 +133,13 @@ class TriangleMesh:
 
 
 @dataclass(frozen=True)
-class QuadMesh:
+class QuadMesh(_PlanarFaces):
     """Planar parallelograms: vertices (nv, 3), faces (nf, 4) counter-clockwise (a, b, c, d)
-    with c = b + d - a. For flat walls one parallelogram node replaces the four triangles
-    of a square with a quarter of the nodes: box tanks need 4
-    nodes per dx^2 instead of 16 (the quadrature of a flat wall is the midpoint rule)."""
+    with c = b + d - a. On flat walls one parallelogram node replaces the four triangles of a
+    square: box tanks need 4 nodes per dx^2 instead of 16 (the midpoint rule on a plane)."""
 
     vertices: np.ndarray
     faces: np.ndarray
-
-    dim = 3
-
-    @property
-    def corners(self) -> np.ndarray:
-        """(nf, 4, 3)."""
-        return self.vertices[self.faces]
 
     @property
     def cross(self) -> np.ndarray:
@@ -148,15 +149,6 @@ class QuadMesh:
     @property
     def areas(self) -> np.ndarray:
         return np.linalg.norm(self.cross, axis=1)
-
-    @property
-    def normals(self) -> np.ndarray:
-        x = self.cross
-        return x / np.linalg.norm(x, axis=1, keepdims=True)
-
-    @property
-    def centroids(self) -> np.ndarray:
-        return self.corners.mean(axis=1)
 
     @property
     def longest_edges(self) -> np.ndarray:
@@ -183,12 +175,9 @@ class QuadMesh:
         q = np.concatenate(out) if out else c[:0]
         return QuadMesh(q.reshape(-1, 3), np.arange(q.shape[0] * 4).reshape(-1, 4))
 
-    def translated(self, offset) -> "QuadMesh":
-        return QuadMesh(self.vertices + np.asarray(offset, dtype=float), self.faces)
-
 
 @dataclass(frozen=True)
-class SegmentMesh:
+class SegmentMesh(_PlanarFaces):
     """2D boundary in the x-z plane: vertices (nv, 3) with y = 0, faces (nf, 2).
 
     The normal of segment (a, b) is the direction (b - a) rotated clockwise in the
@@ -201,10 +190,6 @@ class SegmentMesh:
     dim = 2
 
     @property
-    def corners(self) -> np.ndarray:
-        return self.vertices[self.faces]
-
-    @property
     def areas(self) -> np.ndarray:
         c = self.corners
         return np.linalg.norm(c[:, 1] - c[:, 0], axis=1)
@@ -215,10 +200,6 @@ class SegmentMesh:
         t = c[:, 1] - c[:, 0]
         n = np.stack([t[:, 2], np.zeros(len(t)), -t[:, 0]], axis=1)
         return n / np.linalg.norm(n, axis=1, keepdims=True)
-
-    @property
-    def centroids(self) -> np.ndarray:
-        return self.corners.mean(axis=1)
 
     @property
     def longest_edges(self) -> np.ndarray:
@@ -234,6 +215,3 @@ class SegmentMesh:
             out.append(np.stack([p[:-1], p[1:]], axis=1))
         seg = np.concatenate(out)
         return SegmentMesh(seg.reshape(-1, 3), np.arange(seg.shape[0] * 2).reshape(-1, 2))
-
-    def translated(self, offset) -> "SegmentMesh":
-        return SegmentMesh(self.vertices + np.asarray(offset, dtype=float), self.faces)
