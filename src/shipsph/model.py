@@ -10,6 +10,10 @@ One time step (ARCHITECTURE.md section 5):
 
 ``rates`` evaluates one stage: EOS, pass 1 (B, L, grad rho), pass 2 (fluid terms),
 wall terms (boundary integrals, gamma), and the final combination.
+
+Only FLUID particles are integrated with the SPH equations (the *targets*); halos, mirror
+ghosts and inflow/outflow buffer particles are neighbours whose rates come from their
+owner, their source or the buffer rule (``boundaries.openings``).
 """
 
 from __future__ import annotations
@@ -37,7 +41,7 @@ from shipsph.integrate import RK4
 from shipsph.neighbours import CellGrid, build_cell_list
 from shipsph.parallel import SerialComm, Slabs
 from shipsph.parallel.halo import DistributedParticles
-from shipsph.particles import FLUID, ParticleStore
+from shipsph.particles import FLUID, INFLOW, OUTFLOW, ParticleStore, owned
 from shipsph.physics import (
     SchemeParams,
     compute_fluid_rates,
@@ -100,6 +104,9 @@ class Model:
         self.mirror = MirrorPlane(0.0) if options.symmetry_plane else None
         self.targets = np.zeros(0, dtype=np.int64)
         self.ghosts = self.ghost_src = np.zeros(0, dtype=np.int64)
+        self.openings = None  # OpenBoundaries of a channel (inflow/outflow buffers)
+        self.inflow = self.outflow = np.zeros(0, dtype=np.int64)
+        self.forcing: list = []  # external body-force fields: .accelerations(t, pos (3, k)) -> (3, k)
         self._skin_limit2 = (0.5 * options.skin * self.kernel.radius) ** 2
         self.comm = SerialComm()
         self.domain: DistributedParticles | None = None
@@ -157,7 +164,7 @@ class Model:
     def gather(self, root: int = 0):
         """(data, gid, kind) of all owned particles, sorted by global id, on ``root``."""
         st = self.store
-        own = np.flatnonzero(st.kinds == FLUID) if self.domain is not None else np.arange(st.n)
+        own = np.flatnonzero(owned(st.kinds)) if self.domain is not None else np.arange(st.n)
         parts = self.comm.gather(st.columns(own), root=root)
         if parts is None:
             return None
@@ -191,6 +198,11 @@ class Model:
             g = g * 0.5 * (1.0 - math.cos(math.pi * t / tr))
         return g
 
+    def body_acceleration(self, t: float) -> np.ndarray:
+        """Gravity (with its ramp) plus the frame acceleration of a ramped stream [m/s^2]."""
+        g = self.gravity(t)
+        return g if self.openings is None else g + self.openings.frame_acceleration(t)
+
     def rates(self, t: float, state: np.ndarray, out: np.ndarray) -> None:
         """d(state)/dt into ``out``. ``state`` is the store's own block (RK4 updates it in
         place). The compiled passes get the full-capacity arrays (store.data, grad, gradp,
@@ -209,11 +221,15 @@ class Model:
         vol, p = self.vol[:n], self.p[:n]
         np.divide(data[7, :n], rho, out=vol)
         pressure_from_density(rho, sp.c0, sp.rho0, out=p)
-        g = self.gravity(t)
+        g = self.body_acceleration(t)
         prm = pack_params(sp, gravity=g)
         lmin = self.lmin[:n]
         tg, gh, src = self.targets, self.ghosts, self.ghost_src
+        ob = self.openings
         compute_gradients(data, vol, self.cells, prm, self.grad, lmin, targets=tg)
+        if ob is not None:
+            ob.set_gradient(self.grad, self.inflow, g[2])
+            ob.set_gradient(self.grad, self.outflow, g[2])
         if self.domain is not None:  # the halos' density gradient from their owners
             t0 = time.perf_counter()
             self.domain.refresh(self.grad[:, :n])
@@ -227,6 +243,10 @@ class Model:
         if gh.size:
             gamma[gh] = 1.0
         finish_rates(data[:7, :n], self.gradp[:, :n], self.visc[:, :n], drho, gamma, g, out)
+        for field in self.forcing:
+            out[3:6, tg] += field.accelerations(t, data[0:3, tg])
+        if ob is not None:
+            ob.set_rates(t, data, self.inflow, self.outflow, out)
         if self.domain is not None:  # the halos advance with their owners' rates
             t0 = time.perf_counter()
             self.domain.refresh(out)
@@ -260,26 +280,32 @@ class Model:
         st.permute(perm)
         if self.mirror is not None:
             self.ghosts, self.ghost_src = MirrorPlane.sources(st)
-        if self.mirror is not None or self.domain is not None:
-            self.targets = np.flatnonzero(st.kinds == FLUID)
+        kinds = st.kinds
+        if self.mirror is not None or self.domain is not None or self.openings is not None:
+            self.targets = np.flatnonzero(kinds == FLUID)
         else:
             self.targets = np.arange(st.n, dtype=np.int64)
+        if self.openings is not None:
+            self.inflow, self.outflow = np.flatnonzero(kinds == INFLOW), np.flatnonzero(kinds == OUTFLOW)
         if self.domain is not None:
             self.domain.build_maps(st, self.grid)
 
     def drop_ghosts(self, derived: bool = False) -> None:
         """Remove the ghosts and halos (end of a step); ``derived``: compact p, V, gamma,
         lambda_min too."""
-        if self.targets.size == self.store.n:
+        if self.targets.size + self.inflow.size + self.outflow.size == self.store.n:
             return
-        keep = self.store.kinds == FLUID
+        keep = owned(self.store.kinds)
         if derived:
             n = self.store.n
             for a in (self.vol, self.p, self.gamma, self.lmin, self.drho):
                 a[: keep.sum()] = a[:n][keep]
         self.store.keep(keep)
         self.ghosts = self.ghost_src = np.zeros(0, dtype=np.int64)
-        self.targets = np.arange(self.store.n, dtype=np.int64)
+        kinds = self.store.kinds
+        self.targets = np.flatnonzero(kinds == FLUID)
+        if self.openings is not None:
+            self.inflow, self.outflow = np.flatnonzero(kinds == INFLOW), np.flatnonzero(kinds == OUTFLOW)
 
     def step(self, dt_max: float = math.inf) -> float:
         """Advance one time step; returns the dt taken."""
@@ -311,6 +337,8 @@ class Model:
 
     def end_step(self, dt: float) -> None:
         self.drop_ghosts()
+        if self.openings is not None:
+            self.openings.exchange(self.store, self.time)
         if self.domain is not None and self.balance_every and self.step_count % self.balance_every == 0:
             self.balance()
         o = self.options
@@ -341,7 +369,7 @@ class Model:
         self.prepare()
         self.rates(self.time, self.state, np.empty_like(self.state))
         n = self.store.n
-        prm = pack_params(self.scheme, gravity=self.gravity(self.time))
+        prm = pack_params(self.scheme, gravity=self.body_acceleration(self.time))
         vis = self.wall_options.visibility
         if method == "pressure":
             # the images stand in for the water beyond the plane: all particles interpolate

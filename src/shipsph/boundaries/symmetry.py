@@ -2,7 +2,8 @@
 
 At the start of a step every fluid particle closer to the plane than the search radius
 gets an image (x, 2 y0 - y, z) with v -> -v, appended to the store as kind GHOST with the
-global id ``base + id`` (unique, deterministic). Ghosts are neighbours only: the passes
+global id ``-(id + 1)`` (unique, deterministic, and independent of how many particles a
+run has created so far or on which rank). Ghosts are neighbours only: the passes
 skip them, and their rates are the mirrored rates of their sources, so RK4 keeps every
 ghost the exact mirror image of its source through all stages (negation is exact). They
 are dropped at the end of the step.
@@ -15,6 +16,11 @@ from dataclasses import dataclass
 import numpy as np
 
 from shipsph.particles import GHOST
+
+
+def ghost_id(gid: np.ndarray) -> np.ndarray:
+    """The image's id of a particle id and back (an involution: -(id + 1))."""
+    return -(gid + 1)
 
 
 @dataclass(frozen=True)
@@ -32,8 +38,18 @@ class MirrorPlane:
         vel = live[3:6, src].T.copy()
         vel[:, 1] = -vel[:, 1]
         next_gid = store.next_gid
-        store.add(pos, vel, live[6, src], live[7, src], kind=GHOST, gid=next_gid + store.ids[src])
+        store.add(pos, vel, live[6, src], live[7, src], kind=GHOST, gid=ghost_id(store.ids[src]))
         store.next_gid = next_gid  # ghost ids are images, not new particles
+
+    def half_walls(self, walls, reach: float, scale: float = 1.0):
+        """The wall elements of a full (mirror-symmetric) geometry that a half domain y >= y0
+        needs: those within ``reach`` (the search radius) behind the plane stay, since a
+        particle near the plane integrates over the wall under its mirror images too; the
+        elements lying in the plane itself (a half-hull's centre-plane lid) go, the images
+        stand for the water there. ``scale``: the geometry's size, for the in-plane tolerance."""
+        y = walls.pos[1] - self.y0
+        in_plane = (np.abs(y) < 1e-9 * scale) & (np.abs(walls.normal[1]) > 0.99)
+        return walls.subset((y > -reach) & ~in_plane)
 
     @staticmethod
     def sources(store) -> tuple[np.ndarray, np.ndarray]:
@@ -45,7 +61,7 @@ class MirrorPlane:
         real = np.flatnonzero(kinds != GHOST)
         ids = store.ids
         order = np.argsort(ids[real])
-        pos = np.searchsorted(ids[real][order], ids[ghosts] - store.next_gid)
+        pos = np.searchsorted(ids[real][order], ghost_id(ids[ghosts]))
         return ghosts, real[order[pos]]
 
     @staticmethod

@@ -14,7 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
-from shipsph.boundaries import WallElements, walls_from_mesh
+from shipsph.boundaries import MirrorPlane, WallElements, walls_from_mesh
 from shipsph.cases.common import G, RHO0, Fluid, build_model, hydrostatic_error, time_unit
 from shipsph.config import Config, ConfigError, NumericsConfig, RunConfig, StartupConfig, spec
 from shipsph.diagnostics import column_top
@@ -95,11 +95,7 @@ def build_hullstatic(cfg: Config) -> Simulation:
                                       walls_from_mesh(hull, 0.5 * dx, fluid_inside=False, body=1)])
     radius = cfg.numerics.h_over_dx * dx * (3.0 if cfg.numerics.kernel == "gaussian" else 2.0)
     if g.symmetry:
-        # elements beyond the support of every particle with y > 0 are dead weight, and
-        # elements lying in the plane itself (the centre-plane lid of a half-hull file) must go:
-        # the mirror images stand for the water there
-        in_plane = (np.abs(walls.pos[1]) < 1e-9 * L) & (np.abs(walls.normal[1]) > 0.99)
-        walls = walls.subset((walls.pos[1] > -radius * (1.0 + cfg.numerics.skin)) & ~in_plane)
+        walls = MirrorPlane(0.0).half_walls(walls, radius * (1.0 + cfg.numerics.skin), scale=L)
     model = build_model(cfg, dim=3, dx=dx, fluid=Fluid(pos, H), tank_mesh=None, domain_lo=[0.0, lo_y, 0.0],
                         domain_hi=[Lt, hw, wall_h], u_ref=math.sqrt(G * H), walls=walls,
                         symmetry_plane=g.symmetry)

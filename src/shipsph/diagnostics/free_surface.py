@@ -19,6 +19,8 @@ import math
 
 import numpy as np
 
+from shipsph.particles import owned
+
 from shipsph.backend import device, parallel, prange
 from shipsph.boundaries import wall_wetness
 from shipsph.kernels import kernel_wf
@@ -132,7 +134,8 @@ def _detect(targets, data, vol, gamma, cell, start, shape, prm, wpos, wn, area, 
 
 def free_surface(model) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(flag (n,) bool, lambda (n,), outward normal (3, n)) for the model's particles in
-    their current order; uses the model's gamma (refreshed here)."""
+    their current order; uses the model's gamma (refreshed here). Buffer particles are
+    not tested (flag False, lambda NaN)."""
     from shipsph.physics import pack_params
 
     m = model
@@ -141,13 +144,13 @@ def free_surface(model) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     st, w = m.store, m.walls
     n, cap = st.n, st.data.shape[1]
     vol = st.data[7, :n] / st.data[6, :n]
-    lam, normal, flag = np.zeros(cap), np.zeros((3, cap)), np.zeros(cap, dtype=np.int8)
+    lam, normal, flag = np.full(cap, np.nan), np.zeros((3, cap)), np.zeros(cap, dtype=np.int8)
     prm = pack_params(m.scheme, gravity=m.gravity(m.time))
     vis = np.inf if m.wall_options.visibility is None else float(m.wall_options.visibility)
     gamma = np.ascontiguousarray(m.gamma[:n]) if m.wall_options.gamma else np.ones(n)
     wet = (wall_wetness(st.data, vol, m.cells, prm, w, vis) >= WET).astype(np.uint8)
     _detect(m.targets, st.data, vol, gamma, m.cells.cell, m.cells.start, m.grid.shape_array, prm,
             w.pos, w.normal, w.area, wet, w.cells.start, 1.33 * m.options.dx, vis, lam, normal, flag)
-    keep = m.targets
+    keep = np.flatnonzero(owned(st.kinds))  # the particles that stay after drop_ghosts
     m.drop_ghosts()
     return flag[keep].astype(bool), lam[keep], normal[:, keep]

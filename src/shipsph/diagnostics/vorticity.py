@@ -12,6 +12,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from shipsph.particles import owned
+
 from shipsph.backend import parallel, prange
 from shipsph.kernels import kernel_wf
 from shipsph.neighbours.window import cell_window
@@ -83,7 +85,7 @@ def vorticity(model) -> np.ndarray:
     vol = st.data[7, :n] / st.data[6, :n]
     out = np.zeros((3, st.data.shape[1]))
     prm = pack_params(m.scheme, gravity=m.gravity(m.time))
-    _curl(m.targets, st.data, vol, m.cells.cell, m.cells.start, m.grid.shape_array, prm, out)
-    keep = m.targets
+    keep = np.flatnonzero(owned(st.kinds))  # fluid and buffers; ghosts and halos are dropped below
+    _curl(keep, st.data, vol, m.cells.cell, m.cells.start, m.grid.shape_array, prm, out)
     m.drop_ghosts()
     return np.ascontiguousarray(out[:, keep]) if keep.size != n else out[:, :n].copy()

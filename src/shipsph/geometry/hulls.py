@@ -12,7 +12,6 @@ import math
 import numpy as np
 
 from shipsph.geometry.mesh import TriangleMesh
-from shipsph.geometry.primitives import _grid_face
 from shipsph.geometry.stl import weld
 
 
@@ -113,20 +112,3 @@ def flare_wall(depth: float, nt: int = 40, nu: int = 80, t_max: float = 5.0) -> 
     if n[:, 1].sum() > 0:
         tri = tri[:, ::-1]
     return TriangleMesh(tri.reshape(-1, 3), np.arange(3 * len(tri)).reshape(-1, 3))
-
-
-def channel(length: float, width: float, height: float, max_edge: float, y0: float = 0.0) -> TriangleMesh:
-    """Open-ended towing-tank channel x in [0, L], y in [y0, y0 + W], z in [0, height]: the
-    bottom and the two side walls (normals out of the water); the ends are left open for the
-    inflow/outflow buffers."""
-    s = max_edge
-    nx, ny, nz = (max(1, int(np.ceil(v / s - 1e-12))) for v in (length, width, height))
-    X, Y, Z = np.eye(3)
-    o = np.array([0.0, y0, 0.0])
-    faces = [
-        _grid_face(o, width * Y, length * X, ny, nx),  # bottom, normal -z
-        _grid_face(o, length * X, height * Z, nx, nz),  # y = y0, normal -y
-        _grid_face(o + width * Y, height * Z, length * X, nz, nx),  # y = y0 + W, normal +y
-    ]
-    tri = np.concatenate(faces)
-    return TriangleMesh(tri.reshape(-1, 3), np.arange(tri.shape[0] * 3).reshape(-1, 3))

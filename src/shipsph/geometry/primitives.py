@@ -64,3 +64,19 @@ def box_tank_quads(lx: float, ly: float, lz: float, max_edge: float) -> QuadMesh
         faces.append(np.stack([o, o + e1, o + e1 + e2, o + e2])[None])
     quad = np.concatenate(faces)
     return QuadMesh(quad.reshape(-1, 3), np.arange(quad.shape[0] * 4).reshape(-1, 4)).refined(max_edge)
+
+
+def channel_mesh(x0: float, x1: float, y0: float, y1: float, height: float, max_edge: float, dim: int):
+    """An open-ended channel x in [x0, x1] (normals out of the water): in 2D the bottom
+    segment; in 3D the bottom and the side walls at y0 and y1, as squares of side <=
+    max_edge. The ends are open for the inflow/outflow buffers."""
+    if dim == 2:
+        return SegmentMesh(np.array([[x0, 0.0, 0.0], [x1, 0.0, 0.0]]), np.array([[0, 1]])).refined(max_edge)
+    X, Y, Z = np.eye(3)
+    L, W = x1 - x0, y1 - y0
+    faces = [([x0, y0, 0.0], W * Y, L * X),  # bottom, normal -z
+             ([x0, y0, 0.0], L * X, height * Z),  # y = y0, normal -y
+             ([x0, y1, 0.0], height * Z, L * X)]  # y = y1, normal +y
+    quad = np.concatenate([np.stack([o, o + e1, o + e1 + e2, o + e2])[None]
+                           for o, e1, e2 in ((np.asarray(o, dtype=float), e1, e2) for o, e1, e2 in faces)])
+    return QuadMesh(quad.reshape(-1, 3), np.arange(quad.shape[0] * 4).reshape(-1, 4)).refined(max_edge)

@@ -99,8 +99,9 @@ class CellList:
 def build_cell_list(grid: CellGrid, pos: np.ndarray, gid: np.ndarray):
     """Sort points by (cell, gid). Returns (perm, CellList) with perm the new->old map."""
     cell = grid.cell_ids(pos)
-    gmax = int(gid.max()) + 1 if gid.size else 1
-    key = cell * gmax + gid  # int64, unique; cells * ids stays far below 2**63
+    gmin = int(gid.min()) if gid.size else 0
+    span = int(gid.max()) - gmin + 1 if gid.size else 1
+    key = cell * span + (gid - gmin)  # int64, unique; cells * ids stays far below 2**63
     perm = np.argsort(key, kind="stable")
     cell = cell[perm]
     counts = np.bincount(cell, minlength=grid.n_cells)

@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from shipsph.particles import FLUID, HALO
+from shipsph.particles import HALO, owned
 
 
 class DistributedParticles:
@@ -49,8 +49,8 @@ class DistributedParticles:
 
     def make_halos(self, store, grid) -> None:
         ix = self.planes(store, grid)
-        owned = store.kinds == FLUID
-        sends = {r: store.columns(np.flatnonzero(owned & self.slabs.halo_send_mask(ix, r)))
+        mine = owned(store.kinds)
+        sends = {r: store.columns(np.flatnonzero(mine & self.slabs.halo_send_mask(ix, r)))
                  for r in self.slabs.neighbours()}
         got = self.comm.exchange(sends)
         for r in self.slabs.neighbours():
@@ -64,7 +64,7 @@ class DistributedParticles:
         s = self.slabs
         self.send_idx, self.recv_idx = {}, {}
         for r in s.neighbours():
-            send = np.flatnonzero((kinds == FLUID) & s.halo_send_mask(ix, r))
+            send = np.flatnonzero(owned(kinds) & s.halo_send_mask(ix, r))
             side = ix < s.lo if r == s.rank - 1 else ix >= s.hi
             recv = np.flatnonzero((kinds == HALO) & side)
             self.send_idx[r] = send[np.argsort(ids[send], kind="stable")]

@@ -5,10 +5,13 @@ from shipsph.particles.store import (
     FLUID,
     GHOST,
     HALO,
+    INFLOW,
+    OUTFLOW,
     KIND_NAMES,
     N_PROGNOSTIC,
     ParticleStore,
     field_index,
+    owned,
 )
 
-__all__ = ["ParticleStore", "FIELDS", "N_PROGNOSTIC", "FLUID", "GHOST", "HALO", "KIND_NAMES", "field_index"]
+__all__ = ["ParticleStore", "FIELDS", "N_PROGNOSTIC", "FLUID", "GHOST", "HALO", "INFLOW", "OUTFLOW", "KIND_NAMES", "owned", "field_index"]

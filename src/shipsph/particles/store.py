@@ -17,7 +17,14 @@ _INDEX = {name: i for i, name in enumerate(FIELDS)}
 FLUID = 0
 GHOST = 1  # a neighbour-only mirror image of a particle (symmetry plane)
 HALO = 2  # a neighbour-only copy of a particle owned by another MPI rank
-KIND_NAMES = {FLUID: "fluid", GHOST: "ghost", HALO: "halo"}
+INFLOW = 3  # an inflow-buffer particle: moves with the imposed stream, a neighbour only
+OUTFLOW = 4  # an outflow-buffer particle: frozen velocity and density, a neighbour only
+KIND_NAMES = {FLUID: "fluid", GHOST: "ghost", HALO: "halo", INFLOW: "inflow", OUTFLOW: "outflow"}
+
+
+def owned(kinds: np.ndarray) -> np.ndarray:
+    """Mask of the particles this store owns (fluid and buffers; not ghosts or halos)."""
+    return (kinds != GHOST) & (kinds != HALO)
 
 
 def field_index(name: str) -> int:

@@ -3,6 +3,7 @@
 No numba import here: loops are compiled through ``shipsph.backend``.
 """
 
+from shipsph.physics.forcing import PressurePatch
 from shipsph.physics.eos import pressure_from_density, hydrostatic_density
 from shipsph.physics.params import SchemeParams, pack_params
 from shipsph.physics.passes import (
@@ -23,4 +24,5 @@ __all__ = [
     "finish_rates",
     "renormalisation_matrix",
     "time_step",
+    "PressurePatch",
 ]

@@ -25,6 +25,8 @@ def model_arrays(model) -> tuple[dict, dict]:
     attrs = {"time": model.time, "step": model.step_count, "last_dt": model.last_dt,
              "next_gid": st.next_gid, "clamp_events": s.clamp_events, "skin_retries": s.skin_retries,
              "steps": s.steps, "dim": model.scheme.dim, "n_particles": st.n}
+    if model.openings is not None:
+        attrs.update(model.openings.state_attrs())
     return arrays, attrs
 
 
@@ -54,3 +56,5 @@ def restore_model(model, arrays: dict, attrs: dict, source: str = "checkpoint") 
     model.stats.clamp_events = int(attrs["clamp_events"])
     model.stats.skin_retries = int(attrs["skin_retries"])
     model.stats.steps = int(attrs["steps"])
+    if model.openings is not None:
+        model.openings.restore_attrs(attrs)

@@ -12,6 +12,8 @@ offending particles and the last good state to ``failure/`` and explains the lik
 
 from __future__ import annotations
 
+import copy
+import json
 import math
 import signal
 import sys
@@ -25,6 +27,7 @@ import numpy as np
 
 from shipsph.config import ConfigError
 from shipsph.diagnostics import summary, vorticity
+from shipsph.particles import FLUID
 from shipsph.parallel import get_comm
 from shipsph.io import (
     CheckpointError,
@@ -74,12 +77,15 @@ class RunResult:
 
 
 class Simulation:
-    """model: a ``Model``; probes: column name -> f(model) evaluated at every output."""
+    """model: a ``Model``; probes: column name -> f(model) evaluated at every output;
+    reference: the case's theoretical values (written to OUT/reference.json for ``post``)."""
 
-    def __init__(self, model, config, probes: dict[str, Callable] | None = None, name: str = ""):
+    def __init__(self, model, config, probes: dict[str, Callable] | None = None, name: str = "",
+                 reference: dict | None = None):
         self.model = model
         self.config = config
         self.probes = dict(probes or {})
+        self.reference = dict(reference or {})
         self.name = name or config.case
         self._signal = None
         self._replica = None
@@ -96,6 +102,8 @@ class Simulation:
         if self.comm.size == 1:
             return m
         clamp_events = self.comm.allreduce(m.stats.clamp_events, "sum")
+        next_gid = self.comm.allreduce(m.store.next_gid, "max")
+        totals = None if m.openings is None else self.comm.allreduce(m.openings.totals, "sum")
         if store is not None:
             saved, m.store = m.store, store
         try:
@@ -114,7 +122,10 @@ class Simulation:
         r = self._replica
         r.store.n = 0
         r.store.append_columns(data, gid, kind)
-        r.store.next_gid = m.store.next_gid
+        r.store.next_gid = next_gid
+        if totals is not None:
+            r.openings = copy.copy(m.openings)
+            r.openings.totals = totals
         r.time, r.step_count, r.last_dt = m.time, m.step_count, m.last_dt
         r.stats.clamp_events, r.stats.skin_retries, r.stats.steps = clamp_events, m.stats.skin_retries, m.stats.steps
         return r
@@ -122,8 +133,9 @@ class Simulation:
     # -- what is measured and written ----------------------------------------------------
     def row(self, m=None) -> dict:
         m = m or self.model
-        s = summary(m.store, m.scheme.rho0, m.scheme.c0, m.gravity(m.time))
-        r = {"time": m.time, "dt": m.last_dt if m.step_count else 0.0, "n_particles": m.store.n}
+        fluid = m.store.kinds == FLUID  # buffer particles are not part of the water's budget
+        s = summary(m.store, m.scheme.rho0, m.scheme.c0, m.gravity(m.time), select=fluid)
+        r = {"time": m.time, "dt": m.last_dt if m.step_count else 0.0, "n_particles": int(fluid.sum())}
         r.update(s)
         r["clamp_events"] = m.stats.clamp_events
         r["inside_walls"] = m.inside_walls()
@@ -229,6 +241,8 @@ class Simulation:
             (out / "particles").mkdir(exist_ok=True)
             write_text_atomic(out / "case.toml", self.config.to_toml())
             write_text_atomic(out / "case.sha256", self.config.digest() + "\n")
+            if self.reference:
+                write_text_atomic(out / "reference.json", json.dumps(self.reference, indent=1))
             series = PvdIndex(out / "particles.pvd") if ext == ".vtu" else SeriesIndex(out / "particles.vtkhdf.series")
             if result.resumed_from is not None:
                 series.load()
@@ -337,6 +351,8 @@ class Simulation:
                                   self.model.balance_by)
             if self.comm.rank:  # counters are summed over the ranks: keep the restored total once
                 self.model.stats.clamp_events = 0
+                if self.model.openings is not None:
+                    self.model.openings.totals[:] = 0.0
         return int(attrs["n_out"])
 
     def _write_failure(self, folder: Path, good, exc: SimulationError, n_out: int) -> None:
