@@ -147,3 +147,37 @@ sys.exit(cli.main(["run", "dambreak2d"]))
     res = subprocess.run([MPIEXEC, "-n", "2", sys.executable, str(script)], capture_output=True, text=True, timeout=120)
     assert res.returncode != 0
     assert "deliberate failure on rank 1" in res.stderr and "aborting all 2 ranks" in res.stderr
+
+
+STREAM = ["channel3d", "--set", "geometry.length=2.0", "--set", "run.t_end=3", "--set", "run.output_interval=0.1",
+          "--set", "run.progress=false", "--set", "run.snapshot_every=0", "--set", "run.balance_every=10",
+          "--set", "run.max_steps=300"]
+
+
+def _run_stream(ranks: int, out: Path):
+    env = dict(os.environ, NUMBA_NUM_THREADS="2")
+    cmd = [MPIEXEC, "-n", str(ranks), sys.executable, "-m", "shipsph.cli.main", "run", *STREAM,
+           "--set", "numerics.threads=1", "--out", str(out)]
+    res = subprocess.run(cmd, capture_output=True, text=True, timeout=300, env=env)
+    assert res.returncode == 0, res.stderr[-3000:]
+    return out
+
+
+@pytest.fixture(scope="module")
+def serial_stream(tmp_path_factory):
+    return _run_stream(1, tmp_path_factory.mktemp("stream") / "r1")
+
+
+@pytest.mark.parametrize("ranks", [2, 3])
+def test_channel_with_buffers_same_answer_on_ranks(serial_stream, tmp_path, ranks):
+    """Inflow conversion, outflow capture and deletion on whichever rank owns the particle:
+    the ids and the state are the same as in the serial run, bit for bit."""
+    ref, ref_attrs = _final(serial_stream)
+    got, attrs = _final(_run_stream(ranks, tmp_path / f"r{ranks}"))
+    assert ref_attrs["openings_created"] > 500 and ref_attrs["openings_deleted"] > 500  # the buffers worked
+    assert np.array_equal(got["gid"], ref["gid"]) and np.array_equal(got["kind"], ref["kind"])
+    assert np.array_equal(got["data"], ref["data"])
+    for k in ("openings_created", "openings_deleted"):
+        assert attrs[k] == ref_attrs[k]
+    for k in ("openings_volume_in", "openings_volume_out"):  # sums over ranks: equal to round-off
+        assert attrs[k] == pytest.approx(ref_attrs[k], rel=1e-12)

@@ -13,6 +13,9 @@ fluid and a copy takes its place L_b upstream (the lattice is periodic under tha
 so there is no gap and no overlap), a fluid particle past x_out joins the outflow, and an
 outflow particle past x_out + L_b is deleted.
 
+Trackers: ``inflow_layer(gid)`` tells through which lattice layer a particle came in
+(seed Figs. 6, 10 colour the top one or two layers).
+
 Ids: the inflow lattice has ``n_slots`` sites whose first particles carry the ids
 ``first_slot_id + s``; the copy that replaces a converted particle of id g gets
 ``g + n_slots``. Ids stay unique and are the same on any number of MPI ranks (no counter
@@ -77,12 +80,15 @@ class OpenBoundaries:
     TOTALS = ("volume_in", "volume_out", "created", "deleted")
 
     def __init__(self, stream: Stream, x_in: float, x_out: float, length: float, n_slots: int,
-                 rho0: float, c0: float, outflow_level: float | None = None, gravity: float = 9.81):
+                 rho0: float, c0: float, outflow_level: float | None = None, gravity: float = 9.81,
+                 first_slot: int = 0, slot_layer: np.ndarray | None = None):
         if not x_out > x_in:
             raise ValueError(f"outflow x_out = {x_out} must lie downstream of the inflow x_in = {x_in}")
         self.stream = stream
         self.x_in, self.x_out, self.length = float(x_in), float(x_out), float(length)
         self.n_slots = int(n_slots)
+        self.first_slot = int(first_slot)
+        self.slot_layer = np.zeros(self.n_slots, dtype=np.int32) if slot_layer is None else np.asarray(slot_layer, dtype=np.int32)
         self.rho0, self.c0 = float(rho0), float(c0)
         self.outflow_level, self.g = outflow_level, float(gravity)
         self.totals = np.zeros(len(self.TOTALS))
@@ -140,6 +146,18 @@ class OpenBoundaries:
             out = np.flatnonzero(store.kind[:n] == OUTFLOW)
             depth = np.maximum(self.outflow_level - store.data[2, out], 0.0)
             store.data[6, out] = self.rho0 * (1.0 + self.g * depth / self.c0**2)
+
+    # -- Lagrangian trackers -------------------------------------------------------------
+    def inflow_layer(self, gid: np.ndarray) -> np.ndarray:
+        """The inflow-lattice layer (0 = the top one) each particle entered through, -1 for
+        the particles of the initial fluid: tags that follow the particles for free (the
+        slot is the id modulo n_slots), survive restarts and need no extra storage."""
+        gid = np.asarray(gid, dtype=np.int64)
+        k = gid - self.first_slot
+        out = np.full(gid.shape, -1, dtype=np.int32)
+        came = k >= 0
+        out[came] = self.slot_layer[k[came] % self.n_slots]
+        return out
 
     # -- checkpoints ---------------------------------------------------------------------
     def state_attrs(self) -> dict:

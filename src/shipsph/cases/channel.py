@@ -83,11 +83,11 @@ def stream_model(cfg: Config, ch: Channel):
     for kind, lo in ((OUTFLOW, ch.length), (INFLOW, -lb)):
         pos = lattice_box([lo, y_lo, 0], [lo + lb, y_hi, ch.depth], dx, dim)
         rho = hydrostatic_density(pos[:, 2], ch.depth, G, sp.c0, sp.rho0)
-        st.add(pos, [u0, 0.0, 0.0], rho, rho * dx**dim, kind=kind)
-    n_slots = int(np.sum(st.kinds == INFLOW))
+        ids = st.add(pos, [u0, 0.0, 0.0], rho, rho * dx**dim, kind=kind)
+    layer = np.rint((pos[:, 2].max() - pos[:, 2]) / dx).astype(np.int32)  # 0: the top inflow layer
     level = ch.depth if ch.outflow == "level" else None
-    model.openings = OpenBoundaries(Stream(ch.speed, ch.ramp_time), 0.0, ch.length, lb, n_slots, sp.rho0, sp.c0,
-                                    outflow_level=level, gravity=G)
+    model.openings = OpenBoundaries(Stream(ch.speed, ch.ramp_time), 0.0, ch.length, lb, ids.size, sp.rho0, sp.c0,
+                                    outflow_level=level, gravity=G, first_slot=int(ids[0]), slot_layer=layer)
     model.drop_ghosts()  # index the buffers
     return model
 

@@ -1,4 +1,4 @@
-"""``shipsph``: run, check, cases, info.
+"""``shipsph``: run, post, check, cases, info.
 
 User mistakes (bad case file, unknown key, a run that blows up) print one paragraph and
 exit with status 2 (3 for a blow-up); internal errors keep their traceback.
@@ -32,6 +32,13 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument("--resume", default=None, metavar="auto|PATH",
                      help="continue from the newest valid checkpoint in OUT/checkpoints (auto) or from PATH")
     run.add_argument("--figure", action="store_true", help="save a picture of the final state")
+    post = sub.add_parser("post", help="recompute wave fields, cuts and figures from a run's saved output")
+    post.add_argument("run_dir", help="the run's output folder (holds case.toml and the snapshots)")
+    post.add_argument("--window", type=float, default=None, metavar="T0",
+                      help="average the wave field over the snapshots with t >= T0 [s] (default: the last 40 %%)")
+    post.add_argument("--cut-y", type=float, action="append", default=[], metavar="Y",
+                      help="y [m] of a longitudinal wave cut (repeatable; 3D)")
+    post.add_argument("--slab-x", type=float, default=None, metavar="X", help="x [m] of the transverse cut (3D)")
     chk = sub.add_parser("check", help="validate a case and print its size and cost")
     chk.add_argument("case")
     chk.add_argument("--set", action="append", default=[], metavar="SECTION.KEY=VALUE")
@@ -47,7 +54,7 @@ def main(argv=None) -> int:
     args = _parser().parse_args(argv)
     comm = get_comm()
     try:
-        return {"run": _run, "check": _check, "cases": _cases, "info": _info}[args.command](args)
+        return {"run": _run, "post": _post, "check": _check, "cases": _cases, "info": _info}[args.command](args)
     except (ConfigError, CheckpointError) as exc:  # raised alike on every rank
         _say(f"shipsph: error: {exc}")
         return EXIT_USER
@@ -90,6 +97,15 @@ def _warm_up_compilation(comm) -> None:
         finally:
             comm_module._COMM = saved
     comm.barrier()
+
+
+def _post(args) -> int:
+    from shipsph.postprocess import post
+
+    summary = post(Path(args.run_dir), window_start=args.window, cuts_y=args.cut_y, slab_x=args.slab_x)
+    print(json.dumps(summary, indent=1, default=float))
+    print(f"figures and waves.npz in {Path(args.run_dir) / 'post'}", file=sys.stderr)
+    return 0
 
 
 def _run(args) -> int:

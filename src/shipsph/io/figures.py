@@ -1,4 +1,6 @@
-"""Figures with matplotlib (Agg): particle scatter plots of a state."""
+"""Figures with matplotlib (Agg), saved atomically as PNG with labelled axes and units:
+particle views of a state, wave-elevation maps (top view), wave cuts with optional
+reference data, time series of diagnostics, transverse cuts."""
 
 from __future__ import annotations
 
@@ -34,6 +36,80 @@ def plot_particles(model, path, title: str = "") -> None:
         ax2.set_title("top view")
     fig.colorbar(sc, ax=axes.ravel().tolist(), label="|u| [m/s]")
     fig.suptitle(title)
+    _save(fig, path)
+
+
+def _save(fig, path) -> None:
     with atomic_path(path) as tmp:
         fig.savefig(tmp, dpi=120, format="png")
     plt.close(fig)
+
+
+def plot_elevation_map(xs, ys, eta, path, title: str = "", lines=(), mirror: bool = True) -> None:
+    """Top view of eta(x, y) [m] as filled contours with a symmetric colour scale; ``lines``:
+    (label, x (k,), y (k,)) curves drawn on top (e.g. the Kelvin wedge); ``mirror``: a half
+    domain y >= 0 is shown with its mirror image."""
+    xs, ys, eta = np.asarray(xs), np.asarray(ys), np.asarray(eta, dtype=float)
+    if mirror and ys.min() >= 0.0:
+        ys, eta = np.concatenate([-ys[::-1], ys]), np.concatenate([eta[:, ::-1], eta], axis=1)
+    vmax = float(np.nanmax(np.abs(eta))) or 1.0
+    fig, ax = plt.subplots(figsize=(10, 10 * (ys.ptp() / max(xs.ptp(), 1e-30)) * 0.9 + 1.5))
+    levels = np.linspace(-vmax, vmax, 21)
+    cs = ax.contourf(xs, ys, eta.T, levels=levels, cmap="RdBu_r", extend="both")
+    for label, lx, ly in lines:
+        ax.plot(lx, ly, "k--", lw=1.0, label=label)
+    if lines:
+        ax.legend(loc="upper right", fontsize=8)
+    ax.set_xlabel("x [m] (stream direction)")
+    ax.set_ylabel("y [m]")
+    ax.set_aspect("equal")
+    ax.set_title(title)
+    fig.colorbar(cs, ax=ax, label="wave elevation eta [m]", shrink=0.8)
+    _save(fig, path)
+
+
+def plot_wave_cuts(cuts, path, title: str = "", reference=None, xlabel: str = "x [m]") -> None:
+    """cuts: (label, x, eta, rms or None) longitudinal cuts, one panel each; reference:
+    label -> (x, eta) data drawn as points on the panel of the same label."""
+    fig, axes = plt.subplots(len(cuts), 1, figsize=(9, 2.6 * len(cuts) + 0.6), squeeze=False, sharex=True)
+    for ax, (label, x, eta, rms) in zip(axes[:, 0], cuts):
+        ax.plot(x, eta, "C0-", lw=1.2, label="shipsph")
+        if rms is not None:
+            ax.fill_between(x, eta - rms, eta + rms, color="C0", alpha=0.25, lw=0, label="RMS over the window")
+        if reference and label in reference:
+            rx, rz = reference[label]
+            ax.plot(rx, rz, "ko", ms=3, label="reference")
+        ax.axhline(0.0, color="0.6", lw=0.6)
+        ax.set_ylabel("eta [m]")
+        ax.set_title(label, fontsize=10)
+        ax.legend(fontsize=8, loc="upper right")
+    axes[-1, 0].set_xlabel(xlabel)
+    fig.suptitle(title)
+    fig.tight_layout()
+    _save(fig, path)
+
+
+def plot_time_series(table: dict, columns, path, title: str = "", units: dict | None = None) -> None:
+    """One panel per column of ``table`` (name -> array; 'time' is the abscissa)."""
+    units = units or {}
+    columns = [c for c in columns if c in table]
+    fig, axes = plt.subplots(len(columns), 1, figsize=(9, 1.9 * len(columns) + 0.8), squeeze=False, sharex=True)
+    for ax, c in zip(axes[:, 0], columns):
+        ax.plot(table["time"], table[c], "C0-", lw=1.0)
+        ax.set_ylabel(f"{c} [{units.get(c, '-')}]", fontsize=8)
+    axes[-1, 0].set_xlabel("time [s]")
+    fig.suptitle(title)
+    fig.tight_layout()
+    _save(fig, path)
+
+
+def plot_transverse_cut(y, z, value, path, label: str, title: str = "") -> None:
+    """Particles of a slab x = const seen from downstream (y-z), coloured by ``value``."""
+    fig, ax = plt.subplots(figsize=(8, 4.5))
+    sc = ax.scatter(y, z, c=value, s=6, cmap="magma", linewidths=0)
+    ax.set_xlabel("y [m]")
+    ax.set_ylabel("z [m]")
+    ax.set_aspect("equal")
+    ax.set_title(title)
+    fig.colorbar(sc, ax=ax, label=label)
+    _save(fig, path)

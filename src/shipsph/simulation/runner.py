@@ -162,6 +162,8 @@ class Simulation:
             "kind": st.kinds.astype(np.int32)[sel],
             "global_id": st.ids[sel],
         }
+        if m.openings is not None:  # Lagrangian trackers: the inflow layer each particle came through
+            fields["inflow_layer"] = m.openings.inflow_layer(st.ids)[sel]
         writer = write_vtu if path.suffix == ".vtu" else write_vtkhdf
         writer(path, st.positions.T[sel], fields, time=m.time)
 

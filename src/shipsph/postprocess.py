@@ -1,0 +1,167 @@
+"""``shipsph post RUN_DIR``: diagnostics and figures recomputed from a run's saved output.
+
+The run folder holds everything needed: ``case.toml`` rebuilds the case (walls, buffers,
+grid), each snapshot refills its particles, ``diagnostics.csv`` gives the time series and
+``reference.json`` the case's theoretical values. Written to RUN_DIR/post/:
+
+    waves.npz             the eta grid (xs, ys), its time mean and RMS over the window
+    elevation.png         top view of the mean eta (3D) or the mean profile eta(x) (2D)
+    wave_cuts.png         longitudinal cuts at the requested y (3D) with their RMS band
+    time_series.png       the diagnostics columns against time
+    transverse_cut.png    (3D) the particles of a slab x = const coloured by |vorticity|
+    summary.json          the window, and the measured wavelength / Kelvin angle against
+                          theory where the case has a reference
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+
+from shipsph.cases import build, load_config
+from shipsph.config import ConfigError
+from shipsph.diagnostics import elevation, vorticity
+from shipsph.diagnostics.waves import WaveField, cusp_angle, wave_cut, wavelength
+from shipsph.files import write_text_atomic
+from shipsph.io import atomic_path, read_vtkhdf, read_vtu
+from shipsph.io.figures import plot_elevation_map, plot_time_series, plot_transverse_cut, plot_wave_cuts
+from shipsph.particles import FLUID, owned
+
+
+def snapshots(run_dir: Path) -> list[tuple[Path, float]]:
+    """(file, time) of the run's particle snapshots, in time order."""
+    for index in ("particles.vtkhdf.series", "particles.pvd"):
+        path = run_dir / index
+        if path.is_file():
+            break
+    else:
+        raise ConfigError(f"{run_dir}: no particle snapshots (particles.vtkhdf.series or particles.pvd).")
+    if path.suffix == ".series":
+        files = [(run_dir / f["name"], float(f["time"])) for f in json.loads(path.read_text())["files"]]
+    else:
+        import xml.etree.ElementTree as ET
+
+        files = [(run_dir / d.get("file"), float(d.get("timestep"))) for d in ET.parse(path).iter("DataSet")]
+    return sorted(files, key=lambda f: f[1])
+
+
+def load_snapshot(model, path: Path, time: float) -> None:
+    """Replace the model's particles with those of a snapshot file."""
+    if path.suffix == ".vtu":
+        points, data, _, _ = read_vtu(path)
+    else:
+        points, data, _ = read_vtkhdf(path)
+    st = model.store
+    st.n = 0
+    vel = data["velocity"]
+    for kind in np.unique(data["kind"]):
+        sel = data["kind"] == kind
+        st.add(points[sel], vel[sel], data["density"][sel], data["mass"][sel], kind=int(kind),
+               gid=data["global_id"][sel])
+    model.time = time
+    model.drop_ghosts()
+
+
+def read_table(path: Path) -> dict[str, np.ndarray]:
+    with path.open() as fh:
+        rows = list(csv.DictReader(fh))
+    return {k: np.array([float(r[k]) if r[k] not in ("", "nan") else math.nan for r in rows]) for k in rows[0]} if rows else {}
+
+
+def _grid(model, dx: float):
+    """Columns (xs, ys) over the fluid region at spacing dx (2D: ys = [0])."""
+    ob = model.openings
+    own = owned(model.store.kinds)
+    x = model.store["x"][own]
+    x0, x1 = (ob.x_in, ob.x_out) if ob is not None else (x.min() - 0.5 * dx, x.max() + 0.5 * dx)
+    xs = np.arange(x0 + 0.5 * dx, x1, dx)
+    if model.scheme.dim == 2:
+        return xs, np.zeros(1)
+    y = model.store["y"][own]
+    return xs, np.arange(y.min(), y.max() + 0.25 * dx, dx)
+
+
+def post(run_dir, window_start: float | None = None, cuts_y=(), slab_x: float | None = None) -> dict:
+    """Recompute the wave field and figures of a finished (or running) run.
+
+    window_start: average eta over the snapshots with t >= this [s] (default: the last 40 %
+    of the run); cuts_y: y [m] of the longitudinal cuts (default: the track and two more);
+    slab_x: x [m] of the transverse cut (default: the middle of the fluid region)."""
+    run_dir = Path(run_dir)
+    if not (run_dir / "case.toml").is_file():
+        raise ConfigError(f"{run_dir}: not a run folder (no case.toml).")
+    cfg = load_config(str(run_dir / "case.toml"))
+    sim = build(cfg)
+    model = sim.model
+    ref_path = run_dir / "reference.json"
+    ref = json.loads(ref_path.read_text()) if ref_path.is_file() else {}
+    files = snapshots(run_dir)
+    t_last = files[-1][1]
+    t0 = 0.6 * t_last if window_start is None else float(window_start)
+    chosen = [(p, t) for p, t in files if t >= t0 - 1e-12] or files[-1:]
+    dx = model.options.dx
+    xs, ys = _grid(model, dx)
+    field = WaveField(xs, ys)
+    z_still = float(ref.get("z_still", 0.0))
+    for path, t in chosen:
+        load_snapshot(model, path, t)
+        field.add(elevation(model, xs, ys, z_still), t)
+    out = run_dir / "post"
+    out.mkdir(exist_ok=True)
+    mean, rms = field.mean, field.rms
+    with atomic_path(out / "waves.npz") as tmp:
+        with open(tmp, "wb") as fh:
+            np.savez(fh, xs=xs, ys=ys, eta_mean=mean, eta_rms=rms, times=np.array(field.times))
+    summary = {"run": str(run_dir), "case": cfg.case, "window": [chosen[0][1], chosen[-1][1]],
+               "snapshots_averaged": len(chosen), "dx": dx, "eta_max_abs": float(np.nanmax(np.abs(mean)))}
+    dim = model.scheme.dim
+    title = f"{cfg.case}: mean wave elevation, t = {chosen[0][1]:.3g}-{chosen[-1][1]:.3g} s"
+    if dim == 3:
+        cuts_y = list(cuts_y) or [float(ys[0]), float(ys[len(ys) // 4]), float(ys[len(ys) // 2])]
+    else:
+        cuts_y = [0.0]
+    cuts = [(f"y = {y:.3g} m", xs, wave_cut(xs, ys, mean, y), wave_cut(xs, ys, rms, y)) for y in cuts_y]
+    lines = []
+    if "wavelength" in ref:
+        lam, xp = float(ref["wavelength"]), float(ref.get("x_patch", xs[0]))
+        x_end = min(xs[-1] - 0.5 * lam, xp + 3.5 * lam)
+        measured, halves = wavelength(xs, wave_cut(xs, ys, mean, float(ys[0])), xp + 0.5 * lam, x_end)
+        summary.update(wavelength_theory=lam, wavelength_measured=measured, half_waves=halves,
+                       wavelength_error=measured / lam - 1.0 if halves else math.nan,
+                       wavelength_window_x=[xp + 0.5 * lam, x_end])
+        if dim == 3 and "kelvin_half_angle_deg" in ref:
+            angle, xa, ya = cusp_angle(xs, ys, mean, xp, 0.0, xp + 1.0 * lam, x_end, y_min=0.25 * lam)
+            summary.update(cusp_angle_deg=angle, cusp_angle_theory_deg=float(ref["kelvin_half_angle_deg"]))
+            wedge = math.tan(math.radians(float(ref["kelvin_half_angle_deg"])))
+            xl = np.array([xp, xs[-1]])
+            lines = [("Kelvin wedge 19.47 deg", xl, (xl - xp) * wedge), ("fitted cusp line", xa, ya)]
+    if dim == 3:
+        plot_elevation_map(xs, ys, mean, out / "elevation.png", title, lines=lines)
+    else:
+        plot_wave_cuts(cuts, out / "elevation.png", title)
+    plot_wave_cuts(cuts, out / "wave_cuts.png", f"{cfg.case}: longitudinal wave cuts")
+    table = read_table(run_dir / "diagnostics.csv") if (run_dir / "diagnostics.csv").is_file() else {}
+    if table:
+        cols = [c for c in table if c not in ("time", "dt")]
+        plot_time_series(table, cols, out / "time_series.png", f"{cfg.case}: diagnostics",
+                         units={"mass": "kg", "e_kin": "J", "e_pot": "J", "e_elastic": "J", "max_u": "m/s",
+                                "mean_u": "m/s", "rho_min": "kg/m^3", "rho_max": "kg/m^3", "fluid_volume": "m^3",
+                                "volume_in": "m^3", "volume_out": "m^3", "eta_max": "m", "eta_mean": "m",
+                                "eta_inflow": "m", "eta_patch": "m", "front_x": "m"})
+    if dim == 3:
+        path, t = files[-1]
+        load_snapshot(model, path, t)
+        x_cut = 0.5 * (xs[0] + xs[-1]) if slab_x is None else float(slab_x)
+        omega = vorticity(model)
+        st = model.store
+        sel = (np.abs(st["x"] - x_cut) < 0.5 * dx) & (st.kinds == FLUID)
+        plot_transverse_cut(st["y"][sel], st["z"][sel], np.linalg.norm(omega[:, sel], axis=0),
+                            out / "transverse_cut.png", "|vorticity| [1/s]",
+                            f"{cfg.case}: particles at x = {x_cut:.3g} m, t = {t:.3g} s")
+        summary["transverse_cut_x"] = x_cut
+    write_text_atomic(out / "summary.json", json.dumps(summary, indent=1, default=float))
+    return summary
