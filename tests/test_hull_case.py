@@ -60,9 +60,10 @@ def test_bad_hull_inputs_are_refused(tmp_path):
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="measured (validation/README.md, T/dx = 6): max|u| 0.2-0.4 sqrt(gH), "
-                   "p error max 50-70 % near the hull: lattice inconsistency at the curved hull and fluid pairs "
-                   "across its thin keel and ends (METHOD 2.4 R3 fluid part not implemented)")
+@pytest.mark.xfail(strict=True, reason="measured (validation/README.md, T/dx = 4, 0.25 s, element visibility off): "
+                   "max|u| 0.008-0.022 sqrt(gH) (was 0.17-0.31 with the R3 element test), p error max 6-9 %, "
+                   "Fz 1.04-1.08 rho g V: fluid pairs across the thin keel and ends are not blocked "
+                   "(METHOD 2.4 R3 fluid part not implemented)")
 def test_wigley_in_still_water_stays_at_rest():
     import math
 
@@ -76,3 +77,26 @@ def test_wigley_in_still_water_stays_at_rest():
     assert np.all(res.column("inside_hull") == 0)
     assert np.abs(res.column("fz_over_buoyancy") - 1).max() < 0.02
     assert res.column("p_err_rms")[late].max() < 0.01 and res.column("p_err_max")[late].max() < 0.05
+
+
+def test_submerged_box_at_rest_feels_its_buoyancy(tmp_path):
+    """Issue 6: the force on a submerged box at rest is its buoyancy within 2 % (and stays so
+    while the water settles). Box 0.2 x 0.1 x 0.05 m, its top 0.04 m under the surface, dx = 1 cm
+    (the box 5 dx high), half tank with the symmetry plane, the case's 60 packing sweeps (without
+    them the lattice's truncated supports at the box's edges give 0.87-1.20 rho g V while it settles)."""
+    import math
+
+    from shipsph.geometry import box_mesh, write_stl
+
+    write_stl(tmp_path / "box.stl", box_mesh([0.0, -0.05, 0.0], [0.2, 0.05, 0.05]))
+    sim = cases.build("hullstatic", [f"geometry.hull={tmp_path / 'box.stl'}", "geometry.length=0.2",
+                                     "geometry.draft=0.09", "geometry.submerged=true", "geometry.depth=2.0",
+                                     "geometry.tank_length=2.5", "geometry.tank_half_width=0.5",
+                                     "geometry.draft_over_dx=9", "run.t_end=0.3",
+                                     "run.output_interval=0.05", "run.progress=false"])
+    assert sim.displaced_volume == pytest.approx(0.2 * 0.05 * 0.05, rel=1e-9)  # the half box, all of it
+    res = sim.run(None)
+    f = res.column("fz_over_buoyancy")
+    assert np.abs(f - 1.0).max() < 0.02, f  # measured 0.998-1.003
+    assert np.all(res.column("inside_hull") == 0)
+    assert res.column("max_u").max() < 0.01 * math.sqrt(9.81 * 0.18)  # measured 0.007 sqrt(gH)

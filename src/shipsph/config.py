@@ -40,6 +40,7 @@ class NumericsConfig:
     gamma: bool = spec(True, "divide grad p by the geometric wall gamma (METHOD 2.4 R1); false = the seed as written")
     clamp: bool = spec(True, "normal-only wall clamp after each step (METHOD 2.4 R2)")
     clamp_distance: float = spec(0.25, "clamp distance from the wall", "dx", gt=0.0, lt=1.0)
+    visibility: float = spec(0.0, "R3 element visibility: ignore wall elements whose plane lies more than this behind the particle (thin bodies; 0: off, every element in the support counts, which keeps the boundary integral consistent at convex edges)", "dx", ge=0.0)
     skin: float = spec(0.2, "neighbour-list skin as a fraction of the support radius", gt=0.0, le=1.0)
     threads: int = spec(0, "compute threads (0: all cores)", ge=0)
 

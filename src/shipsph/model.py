@@ -89,9 +89,10 @@ class Model:
         self.scheme = scheme
         self.kernel = scheme.kernel
         self.walls = walls if walls is not None else WallElements.empty(scheme.dim)
-        if wall_options.visibility is None:
-            wall_options = WallOptions(wall_options.gamma, 0.5 * options.dx, wall_options.gamma_min)
         self.wall_options = wall_options
+        # interpolations *onto* walls (wall pressure, wetness, the free-surface scan) take only
+        # particles at most dx/2 behind an element's plane: no element gets wet through a hull
+        self.shepard_visibility = 0.5 * options.dx
         self.grid = grid
         self.options = options
         self.walls.sort_into(grid)
@@ -370,16 +371,16 @@ class Model:
         self.rates(self.time, self.state, np.empty_like(self.state))
         n = self.store.n
         prm = pack_params(self.scheme, gravity=self.body_acceleration(self.time))
-        vis = self.wall_options.visibility
         if method == "pressure":
+            vis = self.shepard_visibility
             # the images stand in for the water beyond the plane: all particles interpolate
             y = self.walls.pos[1]
             weight = None if self.mirror is None else (y > 0.0) + 0.5 * (y == 0.0)  # the simulated half only
             forces = wall_pressure_forces(wall_pressure(self.store.data, self.p[:n], self.vol[:n], self.cells, prm,
                                                         self.walls, vis), self.walls, weight)
-        else:
-            forces = body_forces(self.store.data, self.p[:n], self.vol[:n], self.cells, prm, self.walls, vis,
-                                 self.targets)
+        else:  # the momentum exchange of the dynamics' own wall terms
+            forces = body_forces(self.store.data, self.p[:n], self.vol[:n], self.cells, prm, self.walls,
+                                 self.wall_options.visibility, self.targets)
         self.drop_ghosts(derived=True)
         return forces
 

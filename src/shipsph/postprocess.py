@@ -129,12 +129,13 @@ def post(run_dir, window_start: float | None = None, cuts_y=(), slab_x: float | 
     if "wavelength" in ref:
         lam, xp = float(ref["wavelength"]), float(ref.get("x_patch", xs[0]))
         x_end = min(xs[-1] - 0.5 * lam, xp + 3.5 * lam)
-        measured, halves = wavelength(xs, wave_cut(xs, ys, mean, float(ys[0])), xp + 0.5 * lam, x_end)
-        summary.update(wavelength_theory=lam, wavelength_measured=measured, half_waves=halves,
-                       wavelength_error=measured / lam - 1.0 if halves else math.nan,
+        measured, waves = wavelength(xs, wave_cut(xs, ys, mean, float(ys[0])), xp + 0.5 * lam, x_end)
+        summary.update(wavelength_theory=lam, wavelength_measured=measured, waves_measured=waves,
+                       wavelength_error=measured / lam - 1.0 if waves else math.nan,
                        wavelength_window_x=[xp + 0.5 * lam, x_end])
         if dim == 3 and "kelvin_half_angle_deg" in ref:
-            angle, xa, ya = cusp_angle(xs, ys, mean, xp, 0.0, xp + 1.0 * lam, x_end, y_min=0.25 * lam)
+            angle, xa, ya = cusp_angle(xs, ys, mean, xp, 0.0, xp + 1.0 * lam, x_end, y_min=0.25 * lam,
+                                       envelope=0.5 * lam)
             summary.update(cusp_angle_deg=angle, cusp_angle_theory_deg=float(ref["kelvin_half_angle_deg"]))
             wedge = math.tan(math.radians(float(ref["kelvin_half_angle_deg"])))
             xl = np.array([xp, xs[-1]])

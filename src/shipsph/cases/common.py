@@ -50,10 +50,11 @@ def build_model(cfg: Config, *, dim: int, dx: float, fluid: Fluid, tank_mesh, do
     if walls is None and tank_mesh is not None:
         walls = walls_from_mesh(tank_mesh, 0.5 * dx, fluid_inside=True)
     grid = CellGrid.covering(domain_lo, domain_hi, kernel.radius * (1.0 + nc.skin), dim, reach=2)
+    vis = nc.visibility * dx if nc.visibility > 0 else None
     if cfg.startup.pack_iterations and walls is not None:
         walls.sort_into(grid)
         pos, _ = pack_particles(pos, dx, scheme, walls, grid, fluid.z_fs, symmetry=symmetry_plane,
-                                iterations=cfg.startup.pack_iterations, visibility=0.5 * dx)
+                                iterations=cfg.startup.pack_iterations, visibility=vis)
     rho = hydrostatic_density(pos[:, 2], fluid.z_fs, G, c0, RHO0)
     store = ParticleStore(len(pos))
     vel = 0.0 if fluid.velocities is None else fluid.velocities
@@ -62,7 +63,7 @@ def build_model(cfg: Config, *, dim: int, dx: float, fluid: Fluid, tank_mesh, do
     options = ModelOptions(dx=dx, cfl=nc.cfl, skin=nc.skin, clamp=nc.clamp, clamp_distance=nc.clamp_distance,
                            ramp_time=su.ramp_time, damping_time=su.damping_time, damping_rate=su.damping_rate,
                            symmetry_plane=symmetry_plane)
-    return Model(store, scheme, walls, WallOptions(gamma=nc.gamma), grid, options)
+    return Model(store, scheme, walls, WallOptions(gamma=nc.gamma, visibility=vis), grid, options)
 
 
 def hydrostatic_error(model, z_fs: float, depth: float) -> tuple[float, float]:

@@ -48,6 +48,7 @@ class HullGeometry:
     tank_half_width: float = spec(0.2, "tank half width", "L", gt=0.0)
     draft_over_dx: int = spec(6, "resolution T/dx", ge=3)
     symmetry: bool = spec(True, "simulate y >= 0 with a symmetry plane (mirror ghosts) at y = 0")
+    submerged: bool = spec(False, "allow a fully submerged body (a draft beyond its height)")
 
 
 def _hull_mesh(g: HullGeometry, dx: float):
@@ -83,11 +84,11 @@ def build_hullstatic(cfg: Config) -> Simulation:
         # whole numbers of particle spacings, so that the lattice meets every tank wall at dx/2
         Lt = dx * round(g.tank_length * L / dx)
         hw = dx * round(g.tank_half_width * L / dx)
-        hull = place_hull(mesh, T, waterline_z=H, x_centre=0.5 * Lt, name=name)
+        hull = place_hull(mesh, T, waterline_z=H, x_centre=0.5 * Lt, name=name, submerged=g.submerged)
         require_inside_tank(hull, [0.0, -hw, 0.0], [Lt, hw, np.inf], name, clearance=dx)
     except GeometryError as exc:
         raise ConfigError(f"geometry.hull: {exc}") from None
-    wall_h = float(hull.bounds[1][2])
+    wall_h = max(float(hull.bounds[1][2]), H + 4 * dx)  # the tank walls rise above the water
     lo_y = 0.0 if g.symmetry else -hw
     pos = fill_box_around([0.0, lo_y, 0.0], [Lt, hw, wall_h], dx, H, (hull,))
     tank = box_tank_quads(Lt, 2 * hw, wall_h, 0.5 * dx).translated([0.0, -hw, 0.0])

@@ -146,7 +146,7 @@ def free_surface(model) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     vol = st.data[7, :n] / st.data[6, :n]
     lam, normal, flag = np.full(cap, np.nan), np.zeros((3, cap)), np.zeros(cap, dtype=np.int8)
     prm = pack_params(m.scheme, gravity=m.gravity(m.time))
-    vis = np.inf if m.wall_options.visibility is None else float(m.wall_options.visibility)
+    vis = float(m.shepard_visibility)
     gamma = np.ascontiguousarray(m.gamma[:n]) if m.wall_options.gamma else np.ones(n)
     wet = (wall_wetness(st.data, vol, m.cells, prm, w, vis) >= WET).astype(np.uint8)
     _detect(m.targets, st.data, vol, gamma, m.cells.cell, m.cells.start, m.grid.shape_array, prm,

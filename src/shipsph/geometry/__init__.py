@@ -10,11 +10,11 @@ from shipsph.geometry.inside import distance_to_mesh, inside_by_rays, winding_nu
 from shipsph.geometry.lattice import lattice_box
 from shipsph.geometry.mesh import QuadMesh, SegmentMesh, TriangleMesh
 from shipsph.geometry.placement import place_hull, require_inside_tank, scale_to_length
-from shipsph.geometry.primitives import box_tank, box_tank_quads, channel_mesh, rectangle_tank
+from shipsph.geometry.primitives import box_mesh, box_tank, box_tank_quads, channel_mesh, rectangle_tank
 from shipsph.geometry.stl import read_mesh, read_stl, weld, write_stl
 
 __all__ = [
-    "TriangleMesh", "QuadMesh", "SegmentMesh", "box_tank_quads", "GeometryError", "box_tank", "rectangle_tank", "lattice_box",
+    "TriangleMesh", "QuadMesh", "box_mesh", "SegmentMesh", "box_tank_quads", "GeometryError", "box_tank", "rectangle_tank", "lattice_box",
     "read_stl", "read_mesh", "write_stl", "weld", "inspect_mesh", "require_watertight", "MeshReport",
     "check_units", "particulars", "Particulars", "clip_below", "wigley_hull", "wigley_volume",
     "wigley_wetted_surface", "flare_wall", "channel_mesh", "inside_by_rays", "winding_number",

@@ -36,5 +36,8 @@ def fill_box_around(lo, hi, dx: float, z_fs: float, solids: tuple[TriangleMesh, 
         ys, zs, row = lattice_rows(lo, dx, pts)
         keep &= ~inside_by_rays(pts, mesh, ys, zs, row)
         if clearance > 0:
-            keep &= ~(distance_to_mesh(pts, mesh, clearance * dx) < clearance * dx)
+            # a relative tolerance: the lattice meets flat faces aligned with it at exactly
+            # dx/2, and round-off must not remove that first layer
+            d_min = clearance * dx * (1.0 - 1e-6)
+            keep &= ~(distance_to_mesh(pts, mesh, clearance * dx) < d_min)
     return pts[keep]

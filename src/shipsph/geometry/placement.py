@@ -24,16 +24,17 @@ def scale_to_length(mesh: TriangleMesh, length: float, current_length: float | N
 
 
 def place_hull(mesh: TriangleMesh, draft: float, waterline_z: float, x_centre: float, baseline: float | None = None,
-               name: str = "hull") -> TriangleMesh:
+               name: str = "hull", submerged: bool = False) -> TriangleMesh:
     """Translate so that the baseline sits ``draft`` below ``waterline_z`` and the hull's x
-    extent is centred on ``x_centre``; y is left alone (the centre plane stays y = 0)."""
+    extent is centred on ``x_centre``; y is left alone (the centre plane stays y = 0).
+    A draft beyond the body's height is refused unless ``submerged``."""
     lo, hi = mesh.bounds
     base = float(lo[2]) if baseline is None else float(baseline)
     if draft <= 0:
         raise GeometryError(f"{name}: draft {draft} m must be positive.")
-    if draft >= hi[2] - base:
+    if draft >= hi[2] - base and not submerged:
         raise GeometryError(f"{name}: draft {draft:g} m puts the whole hull (height {hi[2] - base:g} m above the "
-                            "baseline) under water; it needs freeboard above the waterline.")
+                            "baseline) under water; it needs freeboard above the waterline (or geometry.submerged = true).")
     return mesh.translated([x_centre - 0.5 * (lo[0] + hi[0]), 0.0, waterline_z - draft - base])
 
 

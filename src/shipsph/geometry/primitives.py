@@ -66,6 +66,17 @@ def box_tank_quads(lx: float, ly: float, lz: float, max_edge: float) -> QuadMesh
     return QuadMesh(quad.reshape(-1, 3), np.arange(quad.shape[0] * 4).reshape(-1, 4)).refined(max_edge)
 
 
+def box_mesh(lo, hi) -> TriangleMesh:
+    """A closed box [lo, hi] (a submerged body, a barge): 12 triangles, normals outward."""
+    lo, hi = np.asarray(lo, dtype=float), np.asarray(hi, dtype=float)
+    v = np.array([[hi[0] if i & 1 else lo[0], hi[1] if i & 2 else lo[1], hi[2] if i & 4 else lo[2]]
+                  for i in range(8)])
+    # each face as two triangles, counter-clockwise seen from outside
+    quads = [(0, 2, 3, 1), (4, 5, 7, 6), (0, 1, 5, 4), (2, 6, 7, 3), (0, 4, 6, 2), (1, 3, 7, 5)]
+    faces = np.array([t for a, b, c, d in quads for t in ((a, b, c), (a, c, d))])
+    return TriangleMesh(v, faces)
+
+
 def channel_mesh(x0: float, x1: float, y0: float, y1: float, height: float, max_edge: float, dim: int):
     """An open-ended channel x in [x0, x1] (normals out of the water): in 2D the bottom
     segment; in 3D the bottom and the side walls at y0 and y1, as squares of side <=

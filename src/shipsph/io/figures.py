@@ -53,7 +53,8 @@ def plot_elevation_map(xs, ys, eta, path, title: str = "", lines=(), mirror: boo
     if mirror and ys.min() >= 0.0:
         ys, eta = np.concatenate([-ys[::-1], ys]), np.concatenate([eta[:, ::-1], eta], axis=1)
     vmax = float(np.nanmax(np.abs(eta))) or 1.0
-    fig, ax = plt.subplots(figsize=(10, 10 * (ys.ptp() / max(xs.ptp(), 1e-30)) * 0.9 + 1.5))
+    aspect = np.ptp(ys) / max(np.ptp(xs), 1e-30)
+    fig, ax = plt.subplots(figsize=(10, min(10 * aspect * 0.9 + 1.5, 12)))
     levels = np.linspace(-vmax, vmax, 21)
     cs = ax.contourf(xs, ys, eta.T, levels=levels, cmap="RdBu_r", extend="both")
     for label, lx, ly in lines:
