@@ -121,13 +121,14 @@ def post(run_dir, window_start: float | None = None, cuts_y=(), slab_x: float | 
     dim = model.scheme.dim
     title = f"{cfg.case}: mean wave elevation, t = {chosen[0][1]:.3g}-{chosen[-1][1]:.3g} s"
     if dim == 3:
-        cuts_y = list(cuts_y) or [float(ys[0]), float(ys[len(ys) // 4]), float(ys[len(ys) // 2])]
+        cuts_y = list(cuts_y) or list(ref.get("cuts_y", ())) or [float(ys[0]), float(ys[len(ys) // 4]),
+                                                                   float(ys[len(ys) // 2])]
     else:
         cuts_y = [0.0]
     cuts = [(f"y = {y:.3g} m", xs, wave_cut(xs, ys, mean, y), wave_cut(xs, ys, rms, y)) for y in cuts_y]
     lines = []
-    if "wavelength" in ref:
-        lam, xp = float(ref["wavelength"]), float(ref.get("x_patch", xs[0]))
+    if "wavelength" in ref and "x_patch" in ref:  # a point source: the track behind it is open water
+        lam, xp = float(ref["wavelength"]), float(ref["x_patch"])
         x_end = min(xs[-1] - 0.5 * lam, xp + 3.5 * lam)
         measured, waves = wavelength(xs, wave_cut(xs, ys, mean, float(ys[0])), xp + 0.5 * lam, x_end)
         summary.update(wavelength_theory=lam, wavelength_measured=measured, waves_measured=waves,

@@ -19,11 +19,19 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from shipsph.boundaries import MirrorPlane, OpenBoundaries, Stream, buffer_length, fluid_volume, walls_from_mesh
+from shipsph.boundaries import (
+    MirrorPlane,
+    OpenBoundaries,
+    Stream,
+    WallElements,
+    buffer_length,
+    fluid_volume,
+    walls_from_mesh,
+)
 from shipsph.cases.common import G, RHO0, Fluid, build_model, time_unit
 from shipsph.config import Config, ConfigError, NumericsConfig, RunConfig, spec
 from shipsph.diagnostics import elevation
-from shipsph.geometry import channel_mesh, lattice_box
+from shipsph.geometry import channel_mesh, distance_to_mesh, fill_box_around, lattice_box
 from shipsph.kernels import make_kernel
 from shipsph.particles import FLUID, INFLOW, OUTFLOW
 from shipsph.physics import PressurePatch, hydrostatic_density
@@ -52,8 +60,9 @@ def whole(length: float, dx: float) -> float:
     return dx * max(1, round(length / dx))
 
 
-def stream_model(cfg: Config, ch: Channel):
-    """The model of a channel with its inflow/outflow buffers (``model.openings`` set)."""
+def stream_model(cfg: Config, ch: Channel, body=None):
+    """The model of a channel with its inflow/outflow buffers (``model.openings`` set);
+    ``body``: a closed hull mesh in the fluid region (walls of body 1, the water filled around it)."""
     nc = cfg.numerics
     dim, dx = ch.dim, ch.dx
     radius = make_kernel(nc.kernel, nc.h_over_dx * dx, dim).radius
@@ -62,7 +71,14 @@ def stream_model(cfg: Config, ch: Channel):
         raise ConfigError(f"geometry: the channel ({ch.length:g} m) must be at least two buffer lengths "
                           f"(2 x {lb:g} m) long at dx = {dx:g} m.")
     y_lo, y_hi = (ch.y_lo, ch.y_hi) if dim == 3 else (0.0, 0.0)
-    fluid = lattice_box([0, y_lo, 0], [ch.length, y_hi, ch.depth], dx, dim)
+    movable = None
+    if body is None:
+        fluid = lattice_box([0, y_lo, 0], [ch.length, y_hi, ch.depth], dx, dim)
+    else:
+        fluid = fill_box_around([0, y_lo, 0], [ch.length, y_hi, ch.depth], dx, ch.depth, (body,))
+        # packing relaxes the lattice next to the hull only: at the open ends it would push
+        # particles out into the buffers, which the lattice must meet exactly
+        movable = np.isfinite(distance_to_mesh(fluid, body, 2.0 * radius))
     if len(fluid) == 0:
         raise ConfigError(f"geometry: the channel holds no particles at dx = {dx:g} m.")
     u0 = 0.0 if ch.ramp_time > 0 else ch.speed
@@ -71,10 +87,12 @@ def stream_model(cfg: Config, ch: Channel):
     y_wall = -y_hi if ch.symmetry else y_lo  # the full channel; the half keeps the walls near the plane
     mesh = channel_mesh(-lb, ch.length + lb, y_wall, y_hi, ch.wall_height, 0.5 * dx, dim)
     walls = walls_from_mesh(mesh, 0.5 * dx, fluid_inside=True)
+    if body is not None:
+        walls = WallElements.concatenate([walls, walls_from_mesh(body, 0.5 * dx, fluid_inside=False, body=1)])
     if ch.symmetry:
         walls = MirrorPlane(0.0).half_walls(walls, radius * (1.0 + nc.skin), scale=ch.length)
     u_ref = max(ch.speed, math.sqrt(G * ch.depth))
-    model = build_model(cfg, dim=dim, dx=dx, fluid=Fluid(fluid, ch.depth, vel), tank_mesh=None, walls=walls,
+    model = build_model(cfg, dim=dim, dx=dx, fluid=Fluid(fluid, ch.depth, vel, movable), tank_mesh=None, walls=walls,
                         domain_lo=[-lb, y_lo, 0.0], domain_hi=[ch.length + lb, y_hi, ch.wall_height],
                         u_ref=u_ref, symmetry_plane=ch.symmetry and dim == 3)
     sp, st = model.scheme, model.store

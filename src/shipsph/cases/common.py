@@ -25,11 +25,13 @@ RHO0 = 1000.0
 
 @dataclass(frozen=True)
 class Fluid:
-    """Initial fluid: positions (n, 3), velocities (n, 3) or None, still level z_fs [m]."""
+    """Initial fluid: positions (n, 3), velocities (n, 3) or None, still level z_fs [m];
+    movable: the particles start-up packing may move (None: all)."""
 
     positions: np.ndarray
     z_fs: float
     velocities: np.ndarray | None = None
+    movable: np.ndarray | None = None
 
 
 def build_model(cfg: Config, *, dim: int, dx: float, fluid: Fluid, tank_mesh, domain_lo, domain_hi,
@@ -54,7 +56,7 @@ def build_model(cfg: Config, *, dim: int, dx: float, fluid: Fluid, tank_mesh, do
     if cfg.startup.pack_iterations and walls is not None:
         walls.sort_into(grid)
         pos, _ = pack_particles(pos, dx, scheme, walls, grid, fluid.z_fs, symmetry=symmetry_plane,
-                                iterations=cfg.startup.pack_iterations, visibility=vis)
+                                iterations=cfg.startup.pack_iterations, visibility=vis, movable=fluid.movable)
     rho = hydrostatic_density(pos[:, 2], fluid.z_fs, G, c0, RHO0)
     store = ParticleStore(len(pos))
     vel = 0.0 if fluid.velocities is None else fluid.velocities

@@ -51,7 +51,8 @@ class HullGeometry:
     submerged: bool = spec(False, "allow a fully submerged body (a draft beyond its height)")
 
 
-def _hull_mesh(g: HullGeometry, dx: float):
+def hull_mesh(g, dx: float):
+    """(mesh, name) of a geometry section with the hull keys (hull, length, beam, draft, freeboard)."""
     if g.hull == "wigley":
         # panels of wall-element size (edges <= dx/2 with the diagonal): no refinement needed,
         # 16 elements per dx^2 like the tank walls; the volume is within 0.1 % of (4/9) L B T
@@ -73,7 +74,7 @@ def build_hullstatic(cfg: Config) -> Simulation:
     T = g.draft
     dx = T / g.draft_over_dx
     H = g.depth * T
-    mesh, name = _hull_mesh(g, dx)
+    mesh, name = hull_mesh(g, dx)
     try:
         require_watertight(mesh, name)
         if g.length > 0:

@@ -4,10 +4,10 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from shipsph.cases import channel, dambreak, hulls, tanks
+from shipsph.cases import channel, dambreak, hulls, tanks, towing
 from shipsph.config import Config, ConfigError, apply_mapping, apply_overrides, read_toml
 
-_CASES = {**tanks.CASES, **dambreak.CASES, **hulls.CASES, **channel.CASES}
+_CASES = {**tanks.CASES, **dambreak.CASES, **hulls.CASES, **channel.CASES, **towing.CASES}
 
 
 def list_cases() -> dict[str, str]:

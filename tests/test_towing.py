@@ -1,0 +1,29 @@
+"""The towing tank: a Wigley hull fixed in a ramped stream (smoke test at a coarse resolution)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from shipsph.cases import build
+
+COARSE = ["geometry.draft_over_dx=2", "run.progress=false", "geometry.depth=0.25", "geometry.half_width=0.3",
+          "geometry.downstream=0.5", "run.t_end=0.25", "run.output_interval=0.05"]
+
+
+def test_towed_wigley_starts_smoothly_without_leaks():
+    sim = build("towing", COARSE)
+    m = sim.model
+    assert m.walls.n_bodies == 2 and m.openings is not None
+    res = sim.run(None)
+    n = res.column("n_particles")
+    assert np.all(n == n[0])  # during the ramp nothing reaches the outflow yet: no particle lost or made
+    vol = res.column("fluid_volume")
+    assert np.max(np.abs(vol / vol[0] - 1.0)) < 0.005
+    assert np.all(res.column("inside_hull") == 0)
+    u = res.column("mean_u")
+    assert np.all(np.diff(u) > 0)  # the stream accelerates as imposed
+    stream = sim.model.openings.stream
+    assert abs(u[-1] / stream.velocity(res.column("time")[-1]) - 1.0) < 0.05
+    fx = res.column("fx_hull")
+    assert np.all(fx[1:] > 0) and fx[-1] > fx[1]  # the water pushes the hull downstream, more as it speeds up
+    assert res.column("max_u").max() < 1.5 * stream.velocity(res.column("time")[-1])
