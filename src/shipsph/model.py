@@ -49,6 +49,7 @@ from shipsph.physics import (
     finish_rates,
     pack_params,
     pressure_from_density,
+    ramp,
     time_step,
 )
 
@@ -193,11 +194,7 @@ class Model:
 
     # -- physics of one stage ----------------------------------------------------------
     def gravity(self, t: float) -> np.ndarray:
-        g = np.asarray(self.scheme.gravity, dtype=float)
-        tr = self.options.ramp_time
-        if tr > 0.0 and t < tr:
-            g = g * 0.5 * (1.0 - math.cos(math.pi * t / tr))
-        return g
+        return np.asarray(self.scheme.gravity, dtype=float) * ramp(t, self.options.ramp_time)
 
     def body_acceleration(self, t: float) -> np.ndarray:
         """Gravity (with its ramp) plus the frame acceleration of a ramped stream [m/s^2]."""

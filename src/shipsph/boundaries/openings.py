@@ -41,6 +41,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from shipsph.particles import FLUID, INFLOW, OUTFLOW
+from shipsph.physics.ramps import ramp, ramp_rate
 
 
 @dataclass(frozen=True)
@@ -51,16 +52,10 @@ class Stream:
     ramp_time: float = 0.0
 
     def velocity(self, t: float) -> float:
-        T = self.ramp_time
-        if T <= 0.0 or t >= T:
-            return self.speed
-        return self.speed * 0.5 * (1.0 - math.cos(math.pi * max(t, 0.0) / T))
+        return self.speed * ramp(t, self.ramp_time)
 
     def acceleration(self, t: float) -> float:
-        T = self.ramp_time
-        if T <= 0.0 or t >= T or t < 0.0:
-            return 0.0
-        return self.speed * 0.5 * math.pi / T * math.sin(math.pi * t / T)
+        return self.speed * ramp_rate(t, self.ramp_time)
 
 
 def buffer_length(radius: float, dx: float) -> float:

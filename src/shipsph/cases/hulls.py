@@ -37,12 +37,18 @@ from shipsph.simulation import Simulation
 
 
 @dataclass(frozen=True)
-class HullGeometry:
-    hull: str = spec("wigley", "'wigley' (generated) or the path of a closed STL/OBJ hull (x along the ship, z up)")
+class HullShape:
+    """The hull keys every hull case shares."""
+
+    hull: str = spec("wigley", "'wigley' (generated) or the path of a closed STL/OBJ hull (x along the ship, bow at -x, z up)")
     length: float = spec(1.0, "hull length the mesh is scaled to along x (0: keep the file's size, in metres)", "m", ge=0.0)
     beam: float = spec(0.1, "Wigley beam B", "m", gt=0.0)
     draft: float = spec(0.0625, "draft T, from the lowest point of the hull", "m", gt=0.0)
     freeboard: float = spec(0.04, "Wigley freeboard above the waterline", "m", gt=0.0)
+
+
+@dataclass(frozen=True)
+class HullGeometry(HullShape):
     depth: float = spec(2.0, "water depth", "T", gt=1.0)
     tank_length: float = spec(1.6, "tank length (the hull in the middle)", "L", gt=1.0)
     tank_half_width: float = spec(0.2, "tank half width", "L", gt=0.0)
@@ -51,8 +57,8 @@ class HullGeometry:
     submerged: bool = spec(False, "allow a fully submerged body (a draft beyond its height)")
 
 
-def hull_mesh(g, dx: float):
-    """(mesh, name) of a geometry section with the hull keys (hull, length, beam, draft, freeboard)."""
+def hull_mesh(g: HullShape, dx: float):
+    """(mesh, name) of the hull keys: the Wigley generator or the file."""
     if g.hull == "wigley":
         # panels of wall-element size (edges <= dx/2 with the diagonal): no refinement needed,
         # 16 elements per dx^2 like the tank walls; the volume is within 0.1 % of (4/9) L B T
@@ -69,26 +75,67 @@ def hull_mesh(g, dx: float):
     return mesh, str(path)
 
 
-def build_hullstatic(cfg: Config) -> Simulation:
-    g = cfg.geometry
-    T = g.draft
-    dx = T / g.draft_over_dx
-    H = g.depth * T
+def scaled_hull(g: HullShape, dx: float):
+    """(mesh, name, length): the hull checked (closed, oriented) and scaled to ``g.length``
+    (or, with length 0, kept in the file's units after a units check against the draft)."""
     mesh, name = hull_mesh(g, dx)
     try:
         require_watertight(mesh, name)
         if g.length > 0:
             mesh = scale_to_length(mesh, g.length)
         else:  # the file's own units: its height must fit the draft given in metres
-            check_units(float(np.ptp(mesh.vertices[:, 2])), 2.0 * T, name)
-        L = float(np.ptp(mesh.vertices[:, 0]))
-        # whole numbers of particle spacings, so that the lattice meets every tank wall at dx/2
-        Lt = dx * round(g.tank_length * L / dx)
-        hw = dx * round(g.tank_half_width * L / dx)
-        hull = place_hull(mesh, T, waterline_z=H, x_centre=0.5 * Lt, name=name, submerged=g.submerged)
-        require_inside_tank(hull, [0.0, -hw, 0.0], [Lt, hw, np.inf], name, clearance=dx)
+            check_units(float(np.ptp(mesh.vertices[:, 2])), 2.0 * g.draft, name)
     except GeometryError as exc:
         raise ConfigError(f"geometry.hull: {exc}") from None
+    return mesh, name, float(np.ptp(mesh.vertices[:, 0]))
+
+
+def placed_hull(mesh, name: str, draft: float, waterline_z: float, x_centre: float, tank_lo, tank_hi, dx: float,
+                submerged: bool = False):
+    """The hull at its draft, centred on x_centre, checked to lie in the tank with dx to spare."""
+    try:
+        hull = place_hull(mesh, draft, waterline_z=waterline_z, x_centre=x_centre, name=name, submerged=submerged)
+        require_inside_tank(hull, tank_lo, tank_hi, name, clearance=dx)
+    except GeometryError as exc:
+        raise ConfigError(f"geometry.hull: {exc}") from None
+    return hull
+
+
+def hull_probes(hull, buoyancy: float) -> tuple[dict, object]:
+    """The hull's probes (force components on body 1, F_z over the buoyancy, the particles
+    inside the hull by the exact winding number) and the force function they share, which
+    evaluates the forces once per output time."""
+    forces = {}
+
+    def force(m, axis):
+        if m.time not in forces:
+            forces.clear()
+            forces[m.time] = m.body_forces()[1]
+        return float(forces[m.time][axis])
+
+    def inside_hull(m):
+        pts = m.store.positions.T
+        near = np.isfinite(distance_to_mesh(pts, hull, m.kernel.radius))
+        return int(np.sum(winding_number(pts[near], hull) > 0.5)) if near.any() else 0
+
+    return {
+        "fx_hull": lambda m: force(m, 0),
+        "fz_hull": lambda m: force(m, 2),
+        "fz_over_buoyancy": lambda m: force(m, 2) / buoyancy,
+        "inside_hull": inside_hull,
+    }, force
+
+
+def build_hullstatic(cfg: Config) -> Simulation:
+    g = cfg.geometry
+    T = g.draft
+    dx = T / g.draft_over_dx
+    H = g.depth * T
+    mesh, name, L = scaled_hull(g, dx)
+    # whole numbers of particle spacings, so that the lattice meets every tank wall at dx/2
+    Lt = dx * round(g.tank_length * L / dx)
+    hw = dx * round(g.tank_half_width * L / dx)
+    hull = placed_hull(mesh, name, T, H, 0.5 * Lt, [0.0, -hw, 0.0], [Lt, hw, np.inf], dx, submerged=g.submerged)
     wall_h = max(float(hull.bounds[1][2]), H + 4 * dx)  # the tank walls rise above the water
     lo_y = 0.0 if g.symmetry else -hw
     pos = fill_box_around([0.0, lo_y, 0.0], [Lt, hw, wall_h], dx, H, (hull,))
@@ -104,28 +151,12 @@ def build_hullstatic(cfg: Config) -> Simulation:
     volume = particulars(hull, T, baseline=H - T).volume
     share = 0.5 if g.symmetry else 1.0
     buoyancy = RHO0 * G * volume * share
-    forces = {}
-
-    def force(m, axis):
-        if m.time not in forces:
-            forces.clear()
-            forces[m.time] = m.body_forces()[1]
-        return float(forces[m.time][axis])
-
-    def inside_hull(m):
-        pts = m.store.positions.T
-        near = np.isfinite(distance_to_mesh(pts, hull, m.kernel.radius))
-        return int(np.sum(winding_number(pts[near], hull) > 0.5)) if near.any() else 0
-
-    probes = {
-        "fx_hull": lambda m: force(m, 0),
-        "fz_hull": lambda m: force(m, 2),
-        "fz_over_buoyancy": lambda m: force(m, 2) / buoyancy,
-        "inside_hull": inside_hull,
+    probes, _ = hull_probes(hull, buoyancy)
+    probes.update({
         "p_err_rms": lambda m: hydrostatic_error(m, H, H)[0],
         "p_err_max": lambda m: hydrostatic_error(m, H, H)[1],
         "surface_z": lambda m: column_top(m.store, 0.02 * Lt, 0.1 * Lt, dx),
-    }
+    })
     sim = Simulation(model, cfg, probes)
     sim.hull, sim.buoyancy, sim.displaced_volume = hull, buoyancy, volume * share
     return sim

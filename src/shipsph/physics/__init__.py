@@ -4,6 +4,7 @@ No numba import here: loops are compiled through ``shipsph.backend``.
 """
 
 from shipsph.physics.forcing import PressurePatch
+from shipsph.physics.ramps import ramp, ramp_rate
 from shipsph.physics.eos import pressure_from_density, hydrostatic_density
 from shipsph.physics.params import SchemeParams, pack_params
 from shipsph.physics.passes import (
@@ -25,4 +26,6 @@ __all__ = [
     "renormalisation_matrix",
     "time_step",
     "PressurePatch",
+    "ramp",
+    "ramp_rate",
 ]

@@ -15,6 +15,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from shipsph.physics.ramps import ramp
+
 
 def _smoothstep(z, za: float, zb: float):
     """(s, ds/dz): the C2 quintic step 0 -> 1 between za and zb."""
@@ -40,10 +42,7 @@ class PressurePatch:
     ramp_time: float = 0.0
 
     def strength(self, t: float) -> float:
-        T = self.ramp_time
-        if T <= 0.0 or t >= T:
-            return self.p0
-        return self.p0 * 0.5 * (1.0 - math.cos(math.pi * max(t, 0.0) / T))
+        return self.p0 * ramp(t, self.ramp_time)
 
     def surface_pressure(self, x, y, t: float = math.inf):
         r2 = (x - self.x0) ** 2 + ((y - self.y0) ** 2 if self.dim == 3 else 0.0)
