@@ -336,7 +336,9 @@ class Model:
     def end_step(self, dt: float) -> None:
         self.drop_ghosts()
         if self.openings is not None:
+            t0 = time.perf_counter()
             self.openings.exchange(self.store, self.time)
+            self.timing["openings"] += time.perf_counter() - t0
         if self.domain is not None and self.balance_every and self.step_count % self.balance_every == 0:
             self.balance()
         o = self.options
