@@ -1,4 +1,5 @@
-"""The towing tank: a Wigley hull fixed in a ramped stream (smoke test at a coarse resolution)."""
+"""The towing tank: a Wigley hull fixed in a ramped stream (smoke test at a coarse resolution),
+and its wave pattern by `shipsph post`."""
 
 from __future__ import annotations
 
@@ -10,11 +11,11 @@ COARSE = ["geometry.draft_over_dx=2", "run.progress=false", "geometry.depth=0.25
           "geometry.downstream=0.5", "run.t_end=0.25", "run.output_interval=0.05"]
 
 
-def test_towed_wigley_starts_smoothly_without_leaks():
+def test_towed_wigley_starts_smoothly_without_leaks(tmp_path):
     sim = build("towing", COARSE)
     m = sim.model
     assert m.walls.n_bodies == 2 and m.openings is not None
-    res = sim.run(None)
+    res = sim.run(tmp_path / "tow")
     n = res.column("n_particles")
     assert np.all(n == n[0])  # during the ramp nothing reaches the outflow yet: no particle lost or made
     vol = res.column("fluid_volume")
@@ -27,3 +28,15 @@ def test_towed_wigley_starts_smoothly_without_leaks():
     fx = res.column("fx_hull")
     assert np.all(fx[1:] > 0) and fx[-1] > fx[1]  # the water pushes the hull downstream, more as it speeds up
     assert res.column("max_u").max() < 1.5 * stream.velocity(res.column("time")[-1])
+
+    # the wave pattern from the saved output, with the columns through the hull masked
+    from shipsph.cli.main import main
+    from shipsph.geometry import winding_number
+
+    assert main(["post", str(tmp_path / "tow")]) == 0
+    waves = np.load(tmp_path / "tow" / "post" / "waves.npz")
+    X, Y = np.meshgrid(waves["xs"], waves["ys"], indexing="ij")
+    pts = np.stack([X.ravel(), Y.ravel(), np.full(X.size, 0.25)], axis=1)
+    inside = (winding_number(pts, sim.hull) > 0.5).reshape(X.shape)
+    assert inside.sum() > 10 and np.all(np.isnan(waves["eta_mean"][inside]))
+    assert np.all(np.isfinite(waves["eta_mean"][~inside]))

@@ -27,6 +27,7 @@ from shipsph.config import ConfigError
 from shipsph.diagnostics import elevation, vorticity
 from shipsph.diagnostics.waves import WaveField, cusp_angle, wave_cut, wavelength
 from shipsph.files import write_text_atomic
+from shipsph.geometry import winding_number
 from shipsph.io import atomic_path, read_vtkhdf, read_vtu
 from shipsph.io.figures import plot_elevation_map, plot_time_series, plot_transverse_cut, plot_wave_cuts
 from shipsph.particles import FLUID, owned
@@ -107,9 +108,17 @@ def post(run_dir, window_start: float | None = None, cuts_y=(), slab_x: float | 
     xs, ys = _grid(model, dx)
     field = WaveField(xs, ys)
     z_still = float(ref.get("z_still", 0.0))
+    hull = getattr(sim, "hull", None)
+    inside = np.zeros((xs.size, ys.size), dtype=bool)
+    if hull is not None and model.scheme.dim == 3:  # columns through the hull's waterplane are masked
+        X, Y = np.meshgrid(xs, ys, indexing="ij")
+        pts = np.stack([X.ravel(), Y.ravel(), np.full(X.size, z_still)], axis=1)
+        inside = (winding_number(pts, hull) > 0.5).reshape(X.shape)
     for path, t in chosen:
         load_snapshot(model, path, t)
-        field.add(elevation(model, xs, ys, z_still), t)
+        eta = np.asarray(elevation(model, xs, ys, z_still), dtype=float).reshape(inside.shape)
+        eta[inside] = np.nan
+        field.add(eta, t)
     out = run_dir / "post"
     out.mkdir(exist_ok=True)
     mean, rms = field.mean, field.rms
