@@ -67,7 +67,10 @@ class OpenBoundaries:
     """The inflow/outflow pair of a channel and its flux counters.
 
     x_in, x_out [m]: the ends of the fluid region; length: L_b [m]; n_slots: sites of the
-    inflow lattice; rho0 [kg/m^3], c0 [m/s]: for the hydrostatic buffer density gradient.
+    inflow lattice, whose first particles have the ids first_slot + s and lie in the lattice
+    layers slot_layer[s] (0 = top); rho0 [kg/m^3], c0 [m/s]: for the hydrostatic buffer
+    density; outflow_level [m]: the still level the outflow pressure is hydrostatic to (None:
+    the density frozen at the crossing); gravity: |g| [m/s^2].
     ``totals`` = (inflow volume, outflow volume, particles created, particles deleted)
     since t = 0 [m^3 (m^2 in 2D), -, -], part of the checkpoint.
     """
