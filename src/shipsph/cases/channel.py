@@ -218,7 +218,7 @@ def _kelvin(cfg: Config, dim: int) -> Simulation:
 
 
 def _kelvin_defaults(name: str, dim: int) -> Config:
-    geom = KelvinGeometry(lambda_over_dx=32 if dim == 2 else 16)
+    geom = KelvinGeometry()  # lambda/dx = 32 (METHOD 9.5); 3D: about 3.9e5 particles
     lam_over_u = 2 * math.pi * math.sqrt(0.1 / G)  # lambda / U at b = 0.1 m, Fr_b = 1
     return Config(name, geom, NumericsConfig(),
                   run=RunConfig(t_end=8 * lam_over_u, output_interval=0.25 * lam_over_u, snapshot_every=4))
