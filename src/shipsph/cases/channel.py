@@ -28,11 +28,10 @@ from shipsph.boundaries import (
     fluid_volume,
     walls_from_mesh,
 )
-from shipsph.cases.common import G, RHO0, Fluid, build_model, time_unit
+from shipsph.cases.common import G, RHO0, Fluid, build_model, support_radius, time_unit
 from shipsph.config import Config, ConfigError, NumericsConfig, RunConfig, spec
 from shipsph.diagnostics import elevation
 from shipsph.geometry import channel_mesh, distance_to_mesh, fill_box_around, lattice_box
-from shipsph.kernels import make_kernel
 from shipsph.particles import FLUID, INFLOW, OUTFLOW
 from shipsph.physics import PressurePatch, hydrostatic_density
 from shipsph.simulation import Simulation
@@ -65,7 +64,7 @@ def stream_model(cfg: Config, ch: Channel, body=None):
     ``body``: a closed hull mesh in the fluid region (walls of body 1, the water filled around it)."""
     nc = cfg.numerics
     dim, dx = ch.dim, ch.dx
-    radius = make_kernel(nc.kernel, nc.h_over_dx * dx, dim).radius
+    radius = support_radius(nc, dx, dim)
     lb = buffer_length(radius, dx)
     if ch.length < 2 * lb:
         raise ConfigError(f"geometry: the channel ({ch.length:g} m) must be at least two buffer lengths "
@@ -110,9 +109,10 @@ def stream_model(cfg: Config, ch: Channel, body=None):
     return model
 
 
-def stream_probes(ch: Channel, model, x_cols: np.ndarray) -> dict:
+def stream_probes(ch: Channel) -> dict:
     """fluid volume, the cumulative buffer fluxes, the mean stream velocity and the surface
-    elevation (colour function) over the columns ``x_cols`` (3D: along the channel's middle)."""
+    elevation (colour function) over one column per dx along the channel (3D: its middle)."""
+    x_cols = np.arange(0.5 * ch.dx, ch.length, ch.dx)
     y_mid = 0.5 * (ch.y_lo + ch.y_hi) if ch.dim == 3 else 0.0
 
     def mean_u(m):
@@ -160,9 +160,7 @@ def _channel(cfg: Config, dim: int) -> Simulation:
     half = 0.5 * g.width * H
     ch = Channel(dim, dx, H, whole(g.length * H, dx), 0.0 if g.symmetry else -half, half, g.wall_height * H,
                  g.symmetry and dim == 3, g.froude * math.sqrt(G * H), g.ramp_time * time_unit(H), g.outflow)
-    model = stream_model(cfg, ch)
-    x_cols = np.arange(0.5 * dx, ch.length, dx)
-    return Simulation(model, cfg, stream_probes(ch, model, x_cols), reference={"z_still": H, "U": ch.speed})
+    return Simulation(stream_model(cfg, ch), cfg, stream_probes(ch), reference={"z_still": H, "U": ch.speed})
 
 
 def _channel_defaults(name: str, dim: int) -> Config:
@@ -208,8 +206,7 @@ def _kelvin(cfg: Config, dim: int) -> Simulation:
     patch = PressurePatch(g.p0 * RHO0 * G * g.b, g.b, x_patch, 0.0, H - 4 * dx, H - 2 * dx, RHO0, dim,
                           ramp_time=ch.ramp_time)
     model.forcing.append(patch)
-    x_cols = np.arange(0.5 * dx, ch.length, dx)
-    probes = stream_probes(ch, model, x_cols)
+    probes = stream_probes(ch)
     y_track = [0.5 * dx] if dim == 3 else [0.0]
     probes["eta_patch"] = lambda m: float(elevation(m, [x_patch], y_track, H).ravel()[0])
     reference = {"wavelength": kelvin_wavelength(U, H), "deep_wavelength": lam, "x_patch": x_patch,

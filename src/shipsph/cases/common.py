@@ -68,6 +68,11 @@ def build_model(cfg: Config, *, dim: int, dx: float, fluid: Fluid, tank_mesh, do
     return Model(store, scheme, walls, WallOptions(gamma=nc.gamma, visibility=vis), grid, options)
 
 
+def support_radius(nc, dx: float, dim: int) -> float:
+    """The kernel support radius R [m] the [numerics] section gives at spacing dx."""
+    return make_kernel(nc.kernel, nc.h_over_dx * dx, dim).radius
+
+
 def hydrostatic_error(model, z_fs: float, depth: float) -> tuple[float, float]:
     """RMS and max of (p - rho0 g (z_fs - z)) / (rho0 g depth) over the fluid."""
     sp = model.scheme

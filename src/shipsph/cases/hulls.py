@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from shipsph.boundaries import MirrorPlane, WallElements, walls_from_mesh
-from shipsph.cases.common import G, RHO0, Fluid, build_model, hydrostatic_error, time_unit
+from shipsph.cases.common import G, RHO0, Fluid, build_model, hydrostatic_error, support_radius, time_unit
 from shipsph.config import Config, ConfigError, NumericsConfig, RunConfig, StartupConfig, spec
 from shipsph.diagnostics import column_top
 from shipsph.geometry import (
@@ -142,7 +142,7 @@ def build_hullstatic(cfg: Config) -> Simulation:
     tank = box_tank_quads(Lt, 2 * hw, wall_h, 0.5 * dx).translated([0.0, -hw, 0.0])
     walls = WallElements.concatenate([walls_from_mesh(tank, 0.5 * dx, fluid_inside=True, body=0),
                                       walls_from_mesh(hull, 0.5 * dx, fluid_inside=False, body=1)])
-    radius = cfg.numerics.h_over_dx * dx * (3.0 if cfg.numerics.kernel == "gaussian" else 2.0)
+    radius = support_radius(cfg.numerics, dx, 3)
     if g.symmetry:
         walls = MirrorPlane(0.0).half_walls(walls, radius * (1.0 + cfg.numerics.skin), scale=L)
     model = build_model(cfg, dim=3, dx=dx, fluid=Fluid(pos, H), tank_mesh=None, domain_lo=[0.0, lo_y, 0.0],

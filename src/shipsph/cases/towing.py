@@ -51,7 +51,7 @@ def build_towing(cfg: Config) -> Simulation:
     model = stream_model(cfg, ch, body=hull)
     p = particulars(hull, T, baseline=H - T)
     wetted = 0.5 * p.wetted_surface  # the simulated half
-    probes = stream_probes(ch, model, np.arange(0.5 * dx, length, dx))
+    probes = stream_probes(ch)
     hull_cols, force = hull_probes(hull, RHO0 * G * 0.5 * p.volume)
     probes.update(hull_cols)
     probes["c_total"] = lambda m: force(m, 0) / (0.5 * RHO0 * U**2 * wetted)
