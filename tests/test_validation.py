@@ -101,7 +101,9 @@ def test_dam_break_3d_smoke():
 @pytest.mark.slow
 @pytest.mark.xfail(strict=True, reason="measured at H/dx = 15 (validation/README.md): max|u| = 0.019 sqrt(gH) "
                    "after 3 sqrt(H/g), pressure RMS error 1.25 %; max error 3.8 %, no penetration and the surface "
-                   "within 0.09 dx do meet the criteria")
+                   "within 0.09 dx do meet the criteria. The motion is a steady near-wall convective cell driven "
+                   "by the lattice B_zz / gamma = 1.0107 / 1.0085 in the first two layers against 0.99955 in the "
+                   "bulk (validation/near_wall_moments.py)")
 def test_hydrostatic_tank_3d():
     _, res = run_case("hydrostatic3d", ["geometry.depth_over_dx=15"])
     m = hydrostatic_metrics(res.rows, depth=1.0, dx=1.0 / 15)

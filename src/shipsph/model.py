@@ -74,6 +74,7 @@ class ModelOptions:
     damping_rate: float = 0.0
     max_retries: int = 6
     symmetry_plane: bool = False  # mirror ghosts about y = 0 (half domain, METHOD 2.7)
+    block_pairs: bool = False  # drop the pairs through the hull's centre-plane profile from the sums (R3)
 
 
 @dataclass
@@ -109,6 +110,9 @@ class Model:
         self.openings = None  # OpenBoundaries of a channel (inflow/outflow buffers)
         self.inflow = self.outflow = np.zeros(0, dtype=np.int64)
         self.forcing: list = []  # external body-force fields: .accelerations(t, pos (3, k)) -> (3, k)
+        # a half hull's centre-plane profile (geometry.profile): the clamp and the penetration count
+        # ignore the wall elements behind it; with options.block_pairs the sums drop the pairs through it
+        self.profile = None
         self._skin_limit2 = (0.5 * options.skin * self.kernel.radius) ** 2
         self.comm = SerialComm()
         self.domain: DistributedParticles | None = None
@@ -224,7 +228,8 @@ class Model:
         lmin = self.lmin[:n]
         tg, gh, src = self.targets, self.ghosts, self.ghost_src
         ob = self.openings
-        compute_gradients(data, vol, self.cells, prm, self.grad, lmin, targets=tg)
+        pr = self.profile if self.options.block_pairs else None
+        compute_gradients(data, vol, self.cells, prm, self.grad, lmin, targets=tg, profile=pr)
         if ob is not None:
             ob.set_gradient(self.grad, self.inflow, g[2])
             ob.set_gradient(self.grad, self.outflow, g[2])
@@ -235,9 +240,10 @@ class Model:
         if gh.size:  # the images' density gradient for pass 2
             MirrorPlane.mirror_columns(self.grad, gh, src, flip_rows=(1,))
         drho, gamma = self.drho[:n], self.gamma[:n]
-        compute_fluid_rates(data, vol, p, self.grad, self.cells, prm, drho, self.gradp, self.visc, targets=tg)
+        compute_fluid_rates(data, vol, p, self.grad, self.cells, prm, drho, self.gradp, self.visc, targets=tg,
+                            profile=pr)
         add_wall_terms(data, p, self.cells, prm, self.walls, self.gamma_table, self.wall_options,
-                       drho, self.gradp, gamma, targets=tg)
+                       drho, self.gradp, gamma, targets=tg, profile=pr)
         if gh.size:
             gamma[gh] = 1.0
         finish_rates(data[:7, :n], self.gradp[:, :n], self.visc[:, :n], drho, gamma, g, out)
@@ -345,8 +351,8 @@ class Model:
         if o.clamp and self.walls.n:
             cell = self.grid.cell_ids(self.store.positions)
             self.stats.clamp_events += clamp_to_walls(
-                self.store.data, cell, self.grid, self.walls, o.clamp_distance * o.dx, 0.5 * o.dx, n=self.store.n
-            )
+                self.store.data, cell, self.grid, self.walls, o.clamp_distance * o.dx, 0.5 * o.dx, n=self.store.n,
+                profile=self.profile)
         if self.mirror is not None:  # a particle that crossed the symmetry plane is reflected back
             y, v = self.store.data[1, : self.store.n], self.store.data[4, : self.store.n]
             behind = y < 0.0
@@ -387,7 +393,8 @@ class Model:
         if self.walls.n == 0:
             return 0
         cell = self.grid.cell_ids(self.store.positions)
-        return count_inside_walls(self.store.live, cell, self.grid, self.walls, self.kernel.radius)
+        return count_inside_walls(self.store.live, cell, self.grid, self.walls, self.kernel.radius,
+                                  profile=self.profile)
 
     def outside_domain(self) -> int:
         return int(self.grid.outside(self.store.positions).sum())

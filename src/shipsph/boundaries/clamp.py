@@ -14,12 +14,15 @@ import math
 
 import numpy as np
 
+from shipsph.geometry.profile import CentrePlaneProfile, pair_blocked
 from shipsph.neighbours.window import cell_window
+
+_NO_PROFILE = CentrePlaneProfile.none()
 from shipsph.backend import parallel, prange
 
 
 @parallel
-def _clamp(n, data, cell, shape, wpos, wn, wvel, area, wstart, dim, r2max, d_min, d_back, events):
+def _clamp(n, data, cell, shape, wpos, wn, wvel, area, wstart, dim, r2max, d_min, d_back, events, mask, pframe):
     nx, ny = shape[0], shape[1]
     for i in prange(n):
         x0, x1, y0, y1, z0, z1 = cell_window(cell[i], shape)
@@ -38,6 +41,8 @@ def _clamp(n, data, cell, shape, wpos, wn, wvel, area, wstart, dim, r2max, d_min
                     d = rx * nkx + ry * nky + rz * nkz
                     if d >= d_min or d < -d_back:
                         continue
+                    if pair_blocked(data[0, i], data[1, i], data[2, i], wpos[0, k], wpos[1, k], wpos[2, k], mask, pframe):
+                        continue  # the far side of a half hull (geometry.profile)
                     tx, ty, tz = rx - d * nkx, ry - d * nky, rz - d * nkz
                     foot = area[k] if dim == 2 else math.sqrt(area[k])
                     if tx * tx + ty * ty + tz * tz >= foot * foot:
@@ -55,8 +60,9 @@ def _clamp(n, data, cell, shape, wpos, wn, wvel, area, wstart, dim, r2max, d_min
         events[i] = hit
 
 
-def clamp_to_walls(data, cell, grid, walls, d_min: float, d_back: float, n=None) -> int:
+def clamp_to_walls(data, cell, grid, walls, d_min: float, d_back: float, n=None, profile=None) -> int:
     """Apply the clamp in place to the first n particles; returns the number of particles moved.
+    ``profile``: a CentrePlaneProfile; elements behind it are not the particle's walls.
 
     cell: cell ids of the current positions on ``grid`` (the grid ``walls`` is sorted on).
     d_back: elements further than this behind the particle are ignored (thin-body side).
@@ -66,18 +72,21 @@ def clamp_to_walls(data, cell, grid, walls, d_min: float, d_back: float, n=None)
         return 0
     events = np.zeros(n, dtype=np.int8)
     r = grid.search_radius
+    pr = _NO_PROFILE if profile is None else profile
     _clamp(n, data, cell, grid.shape_array, walls.pos, walls.normal, walls.vel, walls.area,
-           walls.cells.start, walls.dim, r * r, d_min, d_back, events)
+           walls.cells.start, walls.dim, r * r, d_min, d_back, events, pr.mask, pr.frame)
     return int(events.sum())
 
 
-def count_inside_walls(data, cell, grid, walls, d_back: float, n=None) -> int:
-    """Particles behind a wall element plane (d < 0) under an element: penetrations."""
+def count_inside_walls(data, cell, grid, walls, d_back: float, n=None, profile=None) -> int:
+    """Particles behind a wall element plane (d < 0) under an element: penetrations
+    (``profile`` as in ``clamp_to_walls``)."""
     n = data.shape[1] if n is None else n
     if walls.n == 0 or n == 0:
         return 0
     probe = np.array(data[:, :n], copy=True)
     events = np.zeros(n, dtype=np.int8)
+    pr = _NO_PROFILE if profile is None else profile
     _clamp(n, probe, cell, grid.shape_array, walls.pos, walls.normal, walls.vel, walls.area,
-           walls.cells.start, walls.dim, grid.search_radius**2, 0.0, d_back, events)
+           walls.cells.start, walls.dim, grid.search_radius**2, 0.0, d_back, events, pr.mask, pr.frame)
     return int(events.sum())

@@ -24,12 +24,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from shipsph.neighbours.window import cell_window
+from shipsph.neighbours.window import FRAME_CELL, FRAME_OY, FRAME_OZ, cell_window, pruned_strip, row_gap
 from shipsph.backend import device, parallel, prange, serial
+from shipsph.geometry.profile import CentrePlaneProfile, pair_blocked
 from shipsph.kernels import Kernel, kernel_wf
 from shipsph.physics.params import C0, DIM, GX, GY, GZ, INV_H2, KC, KID, R2
 
 MAX_SUBDIVISION_LEVEL = 5
+_NO_PROFILE = CentrePlaneProfile.none()
 
 
 @dataclass(frozen=True)
@@ -115,8 +117,8 @@ def _gamma_element(dim, xi, yi, zi, k, wpos, wn, area, corners, size, quad, dn, 
 
 @parallel
 def _wall_terms(
-    targets, data, p, cell, shape, prm, wpos, wn, wvel, area, corners, size, quad, wstart,
-    mass, inv_ds, omega, use_gamma, vis, gamma_min, drho, gradp, gamma,
+    targets, data, p, cell, shape, frame, prm, wpos, wn, wvel, area, corners, size, quad, wstart,
+    mass, inv_ds, omega, use_gamma, vis, gamma_min, drho, gradp, gamma, mask, pframe,
 ):
     kid = int(prm[KID])
     inv_h2, kc, r2max, c0 = prm[INV_H2], prm[KC], prm[R2], prm[C0]
@@ -133,9 +135,14 @@ def _wall_terms(
         px = py = pz = 0.0
         gam = 0.0
         for jz in range(z0, z1):
+            ez = row_gap(zi, jz, frame[FRAME_OZ], frame[FRAME_CELL])
             for jy in range(y0, y1):
+                ey = row_gap(yi, jy, frame[FRAME_OY], frame[FRAME_CELL])
+                sa, sb = pruned_strip(xi, ey * ey + ez * ez, x0, x1, frame)
+                if sb < sa:
+                    continue
                 row = nx * (jy + ny * jz)
-                for k in range(wstart[row + x0], wstart[row + x1 + 1]):
+                for k in range(wstart[row + sa], wstart[row + sb + 1]):
                     rx = wpos[0, k] - xi
                     ry = wpos[1, k] - yi
                     rz = wpos[2, k] - zi
@@ -144,6 +151,8 @@ def _wall_terms(
                     dn = rx * nkx + ry * nky + rz * nkz
                     if r2 >= r2max or dn < -vis:
                         continue
+                    if pair_blocked(xi, yi, zi, wpos[0, k], wpos[1, k], wpos[2, k], mask, pframe):
+                        continue  # a far-side element seen through a half hull (R3, geometry.profile)
                     w, f = kernel_wf(kid, r2, inv_h2, kc)
                     un = (ui - wvel[0, k]) * nkx + (vi - wvel[1, k]) * nky + (wi - wvel[2, k]) * nkz
                     pk = pi_ + rhoi * c0 * un + rhoi * (gxx * rx + gyy * ry + gzz * rz)
@@ -166,19 +175,21 @@ def _wall_terms(
 
 
 def add_wall_terms(data, p, cells, prm, walls, table: GammaTable, opts: WallOptions, drho, gradp, gamma, n=None,
-                   targets=None):
+                   targets=None, profile=None):
     """Add the wall parts of continuity and grad p for ``targets`` (default: the first
-    ``n``); write their gamma (ones when R1 is off)."""
+    ``n``); write their gamma (ones when R1 is off). ``profile``: a CentrePlaneProfile
+    hiding the elements behind a half hull's centre plane from the particles in front."""
     n = data.shape[1] if n is None else n
     targets = np.arange(n, dtype=np.int64) if targets is None else targets
     if walls.n == 0:
         gamma[targets] = 1.0
         return
     vis = np.inf if opts.visibility is None else float(opts.visibility)
+    pr = _NO_PROFILE if profile is None else profile
     _wall_terms(
-        targets, data, p, cells.cell, cells.grid.shape_array, prm, walls.pos, walls.normal, walls.vel,
+        targets, data, p, cells.cell, cells.grid.shape_array, cells.grid.scan_frame(math.sqrt(prm[R2])), prm, walls.pos, walls.normal, walls.vel,
         walls.area, walls.corners, walls.size, walls.quad, walls.cells.start, table.mass, table.inv_ds,
-        table.omega, bool(opts.gamma), vis, float(opts.gamma_min), drho, gradp, gamma,
+        table.omega, bool(opts.gamma), vis, float(opts.gamma_min), drho, gradp, gamma, pr.mask, pr.frame,
     )
 
 

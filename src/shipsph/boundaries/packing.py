@@ -38,7 +38,8 @@ def _with_images(pos: np.ndarray, band: float, z_fs: float, symmetry: bool) -> n
 
 
 def consistency_vectors(pos: np.ndarray, vol: float, scheme, walls, grid, z_fs: float, symmetry: bool,
-                        table: GammaTable | None = None, visibility: float | None = None) -> np.ndarray:
+                        table: GammaTable | None = None, visibility: float | None = None,
+                        profile=None) -> np.ndarray:
     """E_i (3, n) [1/m] for particles at ``pos`` (3, n), all with volume ``vol``."""
     n = pos.shape[1]
     full = _with_images(pos, grid.search_radius, z_fs, symmetry)
@@ -55,26 +56,30 @@ def consistency_vectors(pos: np.ndarray, vol: float, scheme, walls, grid, z_fs: 
     ones, volume = np.ones(m), np.full(m, vol)
     grad = np.zeros((3, m))
     drho, gp, visc = np.zeros(m), np.zeros((3, m)), np.zeros((3, m))
-    compute_fluid_rates(data, volume, ones, grad, cells, prm, drho, gp, visc, targets=targets)
+    compute_fluid_rates(data, volume, ones, grad, cells, prm, drho, gp, visc, targets=targets, profile=profile)
     if walls.n:
         add_wall_terms(data, ones, cells, prm, walls, table or GammaTable(scheme.kernel),
-                       WallOptions(gamma=False, visibility=visibility), drho, gp, np.ones(m), targets=targets)
+                       WallOptions(gamma=False, visibility=visibility), drho, gp, np.ones(m), targets=targets,
+                       profile=profile)
     return 0.5 * gp[:, inv[:n]]  # p_j + p_i = 2
 
 
 def pack_particles(pos: np.ndarray, dx: float, scheme, walls, grid, z_fs: float, symmetry: bool = False,
                    iterations: int = 100, beta: float = 0.5, visibility: float | None = None,
-                   movable=None) -> tuple[np.ndarray, list[float]]:
+                   movable=None, profile=None, block_pairs: bool = False) -> tuple[np.ndarray, list[float]]:
     """Relax ``pos`` (n, 3); returns the new positions and the history of max |E| dx.
 
-    movable: optional mask of the particles allowed to move (default: all)."""
+    movable: optional mask of the particles allowed to move (default: all); profile: a
+    half hull's CentrePlaneProfile: the clamp ignores the elements behind it, and with
+    ``block_pairs`` the sums drop the pairs through it (as the model does)."""
     p = np.ascontiguousarray(pos.T, dtype=float)
     vol = dx ** scheme.dim
     table = GammaTable(scheme.kernel)
     history = []
     mov = np.ones(p.shape[1], dtype=bool) if movable is None else np.asarray(movable)
     for _ in range(iterations + 1):
-        E = consistency_vectors(p, vol, scheme, walls, grid, z_fs, symmetry, table, visibility)
+        E = consistency_vectors(p, vol, scheme, walls, grid, z_fs, symmetry, table, visibility,
+                                profile if block_pairs else None)
         history.append(float(np.abs(E[:, mov]).max() * dx) if mov.any() else 0.0)
         if len(history) > iterations:
             break
@@ -88,7 +93,7 @@ def pack_particles(pos: np.ndarray, dx: float, scheme, walls, grid, z_fs: float,
         if walls.n:
             data = np.zeros((8, p.shape[1]))
             data[0:3] = p
-            clamp_to_walls(data, grid.cell_ids(p), grid, walls, 0.25 * dx, 0.5 * dx)
+            clamp_to_walls(data, grid.cell_ids(p), grid, walls, 0.25 * dx, 0.5 * dx, profile=profile)
             p = np.ascontiguousarray(data[0:3])
         if symmetry:  # last: the wall clamp near a thin stem may push across the plane
             np.maximum(np.abs(p[1]), 0.25 * dx, out=p[1])

@@ -93,7 +93,7 @@ def stream_model(cfg: Config, ch: Channel, body=None):
     u_ref = max(ch.speed, math.sqrt(G * ch.depth))
     model = build_model(cfg, dim=dim, dx=dx, fluid=Fluid(fluid, ch.depth, vel, movable), tank_mesh=None, walls=walls,
                         domain_lo=[-lb, y_lo, 0.0], domain_hi=[ch.length + lb, y_hi, ch.wall_height],
-                        u_ref=u_ref, symmetry_plane=ch.symmetry and dim == 3)
+                        u_ref=u_ref, symmetry_plane=ch.symmetry and dim == 3, hull=body)
     sp, st = model.scheme, model.store
     # the buffers: the fluid lattice continued through them; outflow ids first, the inflow
     # slots last (the copies that replace converted inflow particles count on from there)

@@ -12,6 +12,7 @@ from shipsph.backend import set_threads
 from shipsph.boundaries import WallOptions, walls_from_mesh
 from shipsph.boundaries.packing import pack_particles
 from shipsph.config import Config, ConfigError
+from shipsph.geometry.profile import CentrePlaneProfile
 from shipsph.kernels import make_kernel
 from shipsph.model import Model, ModelOptions
 from shipsph.neighbours import CellGrid
@@ -35,9 +36,12 @@ class Fluid:
 
 
 def build_model(cfg: Config, *, dim: int, dx: float, fluid: Fluid, tank_mesh, domain_lo, domain_hi,
-                u_ref: float, walls=None, symmetry_plane: bool = False) -> Model:
+                u_ref: float, walls=None, symmetry_plane: bool = False, hull=None) -> Model:
     """Assemble the model. u_ref [m/s]: reference velocity, c0 = numerics.c0_factor * u_ref;
-    ``walls`` (WallElements) replaces the elements made from ``tank_mesh``."""
+    ``walls`` (WallElements) replaces the elements made from ``tank_mesh``; ``hull``: a closed
+    mesh crossing the symmetry plane, whose centre-plane profile blocks the pairs through it
+    (METHOD 2.4 R3): the clamp always ignores the elements behind it, the sums with
+    numerics.centre_plane_blocking."""
     nc = cfg.numerics
     comm = get_comm()
     # threads per rank: the node's cores shared by its ranks (numerics.threads overrides)
@@ -53,10 +57,14 @@ def build_model(cfg: Config, *, dim: int, dx: float, fluid: Fluid, tank_mesh, do
         walls = walls_from_mesh(tank_mesh, 0.5 * dx, fluid_inside=True)
     grid = CellGrid.covering(domain_lo, domain_hi, kernel.radius * (1.0 + nc.skin), dim, reach=2)
     vis = nc.visibility * dx if nc.visibility > 0 else None
+    profile = None
+    if hull is not None and symmetry_plane:
+        profile = CentrePlaneProfile.of_hull(hull, 0.25 * dx, grid.search_radius)
     if cfg.startup.pack_iterations and walls is not None:
         walls.sort_into(grid)
         pos, _ = pack_particles(pos, dx, scheme, walls, grid, fluid.z_fs, symmetry=symmetry_plane,
-                                iterations=cfg.startup.pack_iterations, visibility=vis, movable=fluid.movable)
+                                iterations=cfg.startup.pack_iterations, visibility=vis, movable=fluid.movable,
+                                profile=profile, block_pairs=nc.centre_plane_blocking)
     rho = hydrostatic_density(pos[:, 2], fluid.z_fs, G, c0, RHO0)
     store = ParticleStore(len(pos))
     vel = 0.0 if fluid.velocities is None else fluid.velocities
@@ -64,8 +72,10 @@ def build_model(cfg: Config, *, dim: int, dx: float, fluid: Fluid, tank_mesh, do
     su = cfg.startup
     options = ModelOptions(dx=dx, cfl=nc.cfl, skin=nc.skin, clamp=nc.clamp, clamp_distance=nc.clamp_distance,
                            ramp_time=su.ramp_time, damping_time=su.damping_time, damping_rate=su.damping_rate,
-                           symmetry_plane=symmetry_plane)
-    return Model(store, scheme, walls, WallOptions(gamma=nc.gamma, visibility=vis), grid, options)
+                           symmetry_plane=symmetry_plane, block_pairs=nc.centre_plane_blocking)
+    model = Model(store, scheme, walls, WallOptions(gamma=nc.gamma, visibility=vis), grid, options)
+    model.profile = profile
+    return model
 
 
 def support_radius(nc, dx: float, dim: int) -> float:

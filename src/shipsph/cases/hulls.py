@@ -147,7 +147,7 @@ def build_hullstatic(cfg: Config) -> Simulation:
         walls = MirrorPlane(0.0).half_walls(walls, radius * (1.0 + cfg.numerics.skin), scale=L)
     model = build_model(cfg, dim=3, dx=dx, fluid=Fluid(pos, H), tank_mesh=None, domain_lo=[0.0, lo_y, 0.0],
                         domain_hi=[Lt, hw, wall_h], u_ref=math.sqrt(G * H), walls=walls,
-                        symmetry_plane=g.symmetry)
+                        symmetry_plane=g.symmetry, hull=hull)
     volume = particulars(hull, T, baseline=H - T).volume
     share = 0.5 if g.symmetry else 1.0
     buoyancy = RHO0 * G * volume * share

@@ -65,6 +65,19 @@ class CellGrid:
         """(nx, ny, nz, reach) as int64, the form compiled loops receive."""
         return np.asarray((*self.shape, self.reach), dtype=np.int64)
 
+    def scan_frame(self, radius: float) -> np.ndarray:
+        """(origin x, y, z, cell, r_p^2) for ``pruned_strip``, serving pairs within ``radius``.
+
+        The cell list is built once per step and particles then move up to
+        (search_radius - radius) / 2 each (the model's skin check). A pair within
+        ``radius`` now has its partner within radius + that displacement of the particle's
+        *current* position, measured to the partner's cell box at build time: the pruning
+        radius is r_p = (radius + search_radius) / 2 (1.1 R with a 20 % skin)."""
+        if radius > self.search_radius * (1 + 1e-12):
+            raise ValueError(f"radius {radius} exceeds the grid's search radius {self.search_radius}")
+        rp = 0.5 * (radius + self.search_radius)
+        return np.array([*self.origin, self.cell, rp * rp], dtype=np.float64)
+
     def cell_coords(self, pos: np.ndarray) -> np.ndarray:
         """Integer cell coordinates (3, n), clamped to the grid."""
         o = np.asarray(self.origin)[:, None]

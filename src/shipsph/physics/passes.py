@@ -12,9 +12,15 @@ Pass 2 (``compute_fluid_rates``): the particle-particle part of
 Wall (boundary-integral) terms are added by ``shipsph.boundaries``; ``finish_rates``
 combines everything into d(x, u, rho)/dt.
 
-Both passes are gathers over the 9 (3D) or 3 (2D) x-strips of neighbour cells: each
+Both passes are gathers over the x-strips of neighbour cells, each strip cut to the cells
+whose box comes within the pruning radius (``neighbours.window.pruned_strip``): each
 particle writes only its own outputs (no pair symmetry, no atomics). The inner loop is
 branch-free: pairs beyond the support (or j = i) are masked, not skipped.
+
+Each pass is compiled twice from one source: the plain loop, and a *blocking* variant that
+also drops pairs crossing a hull's centre-plane profile (``geometry.profile``, METHOD 2.4
+R3 for half hulls). The model runs the variant on the few particles flagged near the
+profile only: the extra test in the inner loop would otherwise slow every particle.
 Sign convention (METHOD.md 0.1): r_ji = r_j - r_i, grad_i W_ij = F_ij r_ji, F >= 0.
 """
 
@@ -22,7 +28,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from shipsph.neighbours.window import cell_window
+from shipsph.geometry.profile import CentrePlaneProfile, pair_blocked
+from shipsph.neighbours.window import FRAME_CELL, FRAME_OY, FRAME_OZ, cell_window, pruned_strip, row_gap
 from shipsph.backend import parallel, prange
 from shipsph.kernels import kernel_wf
 from shipsph.physics.linalg import sym_inverse_guarded
@@ -39,110 +46,153 @@ from shipsph.physics.params import (
 )
 
 
-@parallel
-def _gradients(targets, data, vol, cell, start, shape, prm, grad, lmin, bmat):
-    kid = int(prm[KID])
-    inv_h2, kc, r2max = prm[INV_H2], prm[KC], prm[R2]
-    dim = int(prm[DIM])
-    nx, ny = shape[0], shape[1]
-    for t in prange(targets.size):
-        i = targets[t]
-        xi, yi, zi, rhoi = data[0, i], data[1, i], data[2, i], data[6, i]
-        x0, x1, y0, y1, z0, z1 = cell_window(cell[i], shape)
-        bxx = bxy = bxz = byy = byz = bzz = 0.0
-        gx = gy = gz = 0.0
-        for jz in range(z0, z1):
-            for jy in range(y0, y1):
-                row = nx * (jy + ny * jz)
-                a = np.uint64(start[row + x0])
-                b = np.uint64(start[row + x1 + 1])
-                for j in range(a, b):
-                    dx = data[0, j] - xi
-                    dy = data[1, j] - yi
-                    dz = data[2, j] - zi
-                    r2 = dx * dx + dy * dy + dz * dz
-                    w, f = kernel_wf(kid, r2, inv_h2, kc)
-                    fv = f * vol[j] if (r2 < r2max and r2 > 0.0) else 0.0
-                    bxx += fv * dx * dx
-                    bxy += fv * dx * dy
-                    bxz += fv * dx * dz
-                    byy += fv * dy * dy
-                    byz += fv * dy * dz
-                    bzz += fv * dz * dz
-                    drho = (data[6, j] - rhoi) * fv
-                    gx += drho * dx
-                    gy += drho * dy
-                    gz += drho * dz
-        lxx, lxy, lxz, lyy, lyz, lzz, lm = sym_inverse_guarded(
-            dim, bxx, bxy, bxz, byy, byz, bzz, prm[DET_MIN], prm[LMIN_MIN]
-        )
-        grad[0, i] = lxx * gx + lxy * gy + lxz * gz
-        grad[1, i] = lxy * gx + lyy * gy + lyz * gz
-        grad[2, i] = lxz * gx + lyz * gy + lzz * gz
-        lmin[i] = lm
-        if bmat.shape[1] > 0:  # the raw B for diagnostics (free surface, tests)
-            bmat[0, i], bmat[1, i], bmat[2, i] = bxx, bxy, bxz
-            bmat[3, i], bmat[4, i], bmat[5, i] = byy, byz, bzz
+def _make_gradients(blocking: bool):
+    """Pass 1, compiled with or without the centre-plane test (a compile-time constant)."""
+
+    @parallel
+    def gradients(targets, data, vol, cell, start, shape, frame, prm, grad, lmin, bmat, mask, pframe):
+        kid = int(prm[KID])
+        inv_h2, kc, r2max = prm[INV_H2], prm[KC], prm[R2]
+        dim = int(prm[DIM])
+        nx, ny = shape[0], shape[1]
+        oy, oz, csize = frame[FRAME_OY], frame[FRAME_OZ], frame[FRAME_CELL]
+        for t in prange(targets.size):
+            i = targets[t]
+            xi, yi, zi, rhoi = data[0, i], data[1, i], data[2, i], data[6, i]
+            x0, x1, y0, y1, z0, z1 = cell_window(cell[i], shape)
+            bxx = bxy = bxz = byy = byz = bzz = 0.0
+            gx = gy = gz = 0.0
+            for jz in range(z0, z1):
+                ez = row_gap(zi, jz, oz, csize)
+                for jy in range(y0, y1):
+                    ey = row_gap(yi, jy, oy, csize)
+                    sa, sb = pruned_strip(xi, ey * ey + ez * ez, x0, x1, frame)
+                    if sb < sa:
+                        continue
+                    row = nx * (jy + ny * jz)
+                    for j in range(np.uint64(start[row + sa]), np.uint64(start[row + sb + 1])):
+                        dx = data[0, j] - xi
+                        dy = data[1, j] - yi
+                        dz = data[2, j] - zi
+                        r2 = dx * dx + dy * dy + dz * dz
+                        w, f = kernel_wf(kid, r2, inv_h2, kc)
+                        inside = r2 < r2max and r2 > 0.0
+                        if blocking:
+                            inside = inside and not pair_blocked(xi, yi, zi, data[0, j], data[1, j], data[2, j],
+                                                                 mask, pframe)
+                        fv = f * vol[j] if inside else 0.0
+                        bxx += fv * dx * dx
+                        bxy += fv * dx * dy
+                        bxz += fv * dx * dz
+                        byy += fv * dy * dy
+                        byz += fv * dy * dz
+                        bzz += fv * dz * dz
+                        drho = (data[6, j] - rhoi) * fv
+                        gx += drho * dx
+                        gy += drho * dy
+                        gz += drho * dz
+            lxx, lxy, lxz, lyy, lyz, lzz, lm = sym_inverse_guarded(
+                dim, bxx, bxy, bxz, byy, byz, bzz, prm[DET_MIN], prm[LMIN_MIN]
+            )
+            grad[0, i] = lxx * gx + lxy * gy + lxz * gz
+            grad[1, i] = lxy * gx + lyy * gy + lyz * gz
+            grad[2, i] = lxz * gx + lyz * gy + lzz * gz
+            lmin[i] = lm
+            if bmat.shape[1] > 0:  # the raw B for diagnostics (free surface, tests)
+                bmat[0, i], bmat[1, i], bmat[2, i] = bxx, bxy, bxz
+                bmat[3, i], bmat[4, i], bmat[5, i] = byy, byz, bzz
+
+    return gradients
 
 
-@parallel
-def _fluid_rates(targets, data, vol, p, grad, cell, start, shape, prm, drho_out, gradp, visc):
-    kid = int(prm[KID])
-    inv_h2, kc, r2max = prm[INV_H2], prm[KC], prm[R2]
-    dhc0, ahc0r0 = prm[DELTA_HC0], prm[ALPHA_HC0_RHO0]
-    nx, ny = shape[0], shape[1]
-    for t in prange(targets.size):
-        i = targets[t]
-        xi, yi, zi = data[0, i], data[1, i], data[2, i]
-        ui, vi, wi, rhoi = data[3, i], data[4, i], data[5, i], data[6, i]
-        pi_ = p[i]
-        gix, giy, giz = grad[0, i], grad[1, i], grad[2, i]
-        x0, x1, y0, y1, z0, z1 = cell_window(cell[i], shape)
-        div = dd = 0.0
-        px = py = pz = 0.0
-        vx = vy = vz = 0.0
-        for jz in range(z0, z1):
-            for jy in range(y0, y1):
-                row = nx * (jy + ny * jz)
-                a = np.uint64(start[row + x0])
-                b = np.uint64(start[row + x1 + 1])
-                for j in range(a, b):
-                    dx = data[0, j] - xi
-                    dy = data[1, j] - yi
-                    dz = data[2, j] - zi
-                    r2 = dx * dx + dy * dy + dz * dz
-                    w, f = kernel_wf(kid, r2, inv_h2, kc)
-                    inside = r2 < r2max and r2 > 0.0
-                    fv = f * vol[j] if inside else 0.0
-                    inv_r2 = 1.0 / r2 if inside else 0.0
-                    du = data[3, j] - ui
-                    dv = data[4, j] - vi
-                    dw = data[5, j] - wi
-                    ur = du * dx + dv * dy + dw * dz
-                    div += ur * fv
-                    dd += (
-                        2.0 * (data[6, j] - rhoi)
-                        - ((gix + grad[0, j]) * dx + (giy + grad[1, j]) * dy + (giz + grad[2, j]) * dz)
-                    ) * fv
-                    ps = (p[j] + pi_) * fv
-                    px += ps * dx
-                    py += ps * dy
-                    pz += ps * dz
-                    pv = ur * inv_r2 * fv
-                    vx += pv * dx
-                    vy += pv * dy
-                    vz += pv * dz
-        drho_out[i] = -rhoi * div + dhc0 * dd
-        gradp[0, i] = px
-        gradp[1, i] = py
-        gradp[2, i] = pz
-        s = ahc0r0 / rhoi
-        visc[0, i] = s * vx
-        visc[1, i] = s * vy
-        visc[2, i] = s * vz
+def _make_fluid_rates(blocking: bool):
+    """Pass 2, compiled with or without the centre-plane test (a compile-time constant)."""
+
+    @parallel
+    def fluid_rates(targets, data, vol, p, grad, cell, start, shape, frame, prm, drho_out, gradp, visc, mask, pframe):
+        kid = int(prm[KID])
+        inv_h2, kc, r2max = prm[INV_H2], prm[KC], prm[R2]
+        dhc0, ahc0r0 = prm[DELTA_HC0], prm[ALPHA_HC0_RHO0]
+        nx, ny = shape[0], shape[1]
+        oy, oz, csize = frame[FRAME_OY], frame[FRAME_OZ], frame[FRAME_CELL]
+        for t in prange(targets.size):
+            i = targets[t]
+            xi, yi, zi = data[0, i], data[1, i], data[2, i]
+            ui, vi, wi, rhoi = data[3, i], data[4, i], data[5, i], data[6, i]
+            pi_ = p[i]
+            gix, giy, giz = grad[0, i], grad[1, i], grad[2, i]
+            x0, x1, y0, y1, z0, z1 = cell_window(cell[i], shape)
+            div = dd = 0.0
+            px = py = pz = 0.0
+            vx = vy = vz = 0.0
+            for jz in range(z0, z1):
+                ez = row_gap(zi, jz, oz, csize)
+                for jy in range(y0, y1):
+                    ey = row_gap(yi, jy, oy, csize)
+                    sa, sb = pruned_strip(xi, ey * ey + ez * ez, x0, x1, frame)
+                    if sb < sa:
+                        continue
+                    row = nx * (jy + ny * jz)
+                    for j in range(np.uint64(start[row + sa]), np.uint64(start[row + sb + 1])):
+                        dx = data[0, j] - xi
+                        dy = data[1, j] - yi
+                        dz = data[2, j] - zi
+                        r2 = dx * dx + dy * dy + dz * dz
+                        w, f = kernel_wf(kid, r2, inv_h2, kc)
+                        inside = r2 < r2max and r2 > 0.0
+                        if blocking:
+                            inside = inside and not pair_blocked(xi, yi, zi, data[0, j], data[1, j], data[2, j],
+                                                                 mask, pframe)
+                        fv = f * vol[j] if inside else 0.0
+                        inv_r2 = 1.0 / r2 if inside else 0.0
+                        du = data[3, j] - ui
+                        dv = data[4, j] - vi
+                        dw = data[5, j] - wi
+                        ur = du * dx + dv * dy + dw * dz
+                        div += ur * fv
+                        dd += (
+                            2.0 * (data[6, j] - rhoi)
+                            - ((gix + grad[0, j]) * dx + (giy + grad[1, j]) * dy + (giz + grad[2, j]) * dz)
+                        ) * fv
+                        ps = (p[j] + pi_) * fv
+                        px += ps * dx
+                        py += ps * dy
+                        pz += ps * dz
+                        pv = ur * inv_r2 * fv
+                        vx += pv * dx
+                        vy += pv * dy
+                        vz += pv * dz
+            drho_out[i] = -rhoi * div + dhc0 * dd
+            gradp[0, i] = px
+            gradp[1, i] = py
+            gradp[2, i] = pz
+            s = ahc0r0 / rhoi
+            visc[0, i] = s * vx
+            visc[1, i] = s * vy
+            visc[2, i] = s * vz
+
+    return fluid_rates
 
 
+_GRADIENTS = {False: _make_gradients(False), True: _make_gradients(True)}
+_FLUID_RATES = {False: _make_fluid_rates(False), True: _make_fluid_rates(True)}
 _NO_MATRIX = np.zeros((6, 0))
+_NO_PROFILE = CentrePlaneProfile.none()
+
+
+def _variants(data, targets, profile):
+    """(blocking, targets, profile) for each compiled variant to run: the plain loop for
+    every target, or, with a profile, the plain loop away from it and the blocking one near it."""
+    if profile is None or profile.empty:
+        return [(False, targets, _NO_PROFILE)]
+    plain, near = profile.split(data, targets)
+    return [(False, plain, _NO_PROFILE), (True, near, profile)]
+
+
+def scan_frame(cells, prm) -> np.ndarray:
+    """The pruning frame of the fluid passes: pairs within the kernel support R."""
+    return cells.grid.scan_frame(float(np.sqrt(prm[R2])))
+
 
 
 def target_indices(n: int, targets=None) -> np.ndarray:
@@ -152,25 +202,31 @@ def target_indices(n: int, targets=None) -> np.ndarray:
     return np.arange(n, dtype=np.int64) if targets is None else targets
 
 
-def compute_gradients(data, vol, cells, prm, grad, lmin, n=None, bmat=None, targets=None) -> None:
+def compute_gradients(data, vol, cells, prm, grad, lmin, n=None, bmat=None, targets=None, profile=None) -> None:
     """Pass 1 for ``targets`` (default: the first ``n`` particles, all by default).
 
     data: (>=7, N) block (x, y, z, u, v, w, rho); vol: (N,) volumes m/rho [m^d];
     cells: CellList of the sorted particles; grad (3, N) and lmin (N,) are written, and
-    the raw matrix B (6, N) into ``bmat`` when given.
+    the raw matrix B (6, N) into ``bmat`` when given. ``profile``: a CentrePlaneProfile
+    whose crossing pairs are dropped (the blocking variant), None for the plain loop.
     """
     n = data.shape[1] if n is None else n
     bmat = _NO_MATRIX if bmat is None else bmat
-    _gradients(target_indices(n, targets), data, vol, cells.cell, cells.start, cells.grid.shape_array, prm,
-               grad, lmin, bmat)
+    frame = scan_frame(cells, prm)
+    for blocking, tg, pr in _variants(data, target_indices(n, targets), profile):
+        _GRADIENTS[blocking](tg, data, vol, cells.cell, cells.start, cells.grid.shape_array, frame, prm, grad, lmin,
+                             bmat, pr.mask, pr.frame)
 
 
-def compute_fluid_rates(data, vol, p, grad, cells, prm, drho, gradp, visc, n=None, targets=None) -> None:
-    """Pass 2 (particle-particle terms) for ``targets`` (default: the first ``n``)."""
+def compute_fluid_rates(data, vol, p, grad, cells, prm, drho, gradp, visc, n=None, targets=None,
+                        profile=None) -> None:
+    """Pass 2 (particle-particle terms) for ``targets`` (default: the first ``n``); ``profile``
+    as in ``compute_gradients``."""
     n = data.shape[1] if n is None else n
-    _fluid_rates(
-        target_indices(n, targets), data, vol, p, grad, cells.cell, cells.start, cells.grid.shape_array, prm, drho, gradp, visc
-    )
+    frame = scan_frame(cells, prm)
+    for blocking, tg, pr in _variants(data, target_indices(n, targets), profile):
+        _FLUID_RATES[blocking](tg, data, vol, p, grad, cells.cell, cells.start, cells.grid.shape_array, frame, prm,
+                               drho, gradp, visc, pr.mask, pr.frame)
 
 
 def finish_rates(state, gradp, visc, drho, gamma, gravity, out) -> None:

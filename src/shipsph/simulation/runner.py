@@ -119,7 +119,7 @@ class Simulation:
         data, gid, kind = got
         if self._replica is None:
             self._replica = Model(ParticleStore(gid.size), m.scheme, m.walls, m.wall_options, m.grid, m.options)
-            self._replica.forcing = m.forcing
+            self._replica.forcing, self._replica.profile = m.forcing, m.profile
         r = self._replica
         r.store.n = 0
         r.store.append_columns(data, gid, kind)

@@ -1,0 +1,111 @@
+"""A hull's centre-plane profile: what lies between a half domain and its mirror images.
+
+With a symmetry plane y = y0 (METHOD.md 2.7) only y >= y0 is simulated and the water on the
+other side of a hull is the mirror images. Where the hull is thinner than the kernel support
+(keel, stem, stern), a particle on one side would see the images of its neighbours *through*
+the hull (METHOD.md 2.4 R3, fluid part), and far-side wall elements (kept within a search
+radius behind the plane) as if they bounded its own water. For a symmetric hull the test is
+exact in the plane: the segment from a particle (y > y0) to a partner behind the plane
+crosses y = y0 at one point, and the pair is blocked when that point lies inside the
+profile, the hull's section by the plane.
+
+The profile is rasterised once (winding number of the closed hull at y = y0) on a grid of
+spacing ``dx / 4``; ``near`` is the profile dilated by the search radius, which flags the
+few particles whose sums can meet a blocked pair (2 % of the fluid for a Wigley hull at
+T/dx = 4) so that only they take the slower blocking variant of the loops.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from shipsph.backend import device
+from shipsph.geometry.inside import winding_number
+
+# frame layout: raster origin x, z, spacing, plane y0
+PROFILE_OX, PROFILE_OZ, PROFILE_DR, PROFILE_Y0 = 0, 1, 2, 3
+
+
+@device
+def pair_blocked(xi, yi, zi, xj, yj, zj, mask, frame):
+    """True when the segment from (xi, yi, zi), in front of the plane, to a partner behind
+    it crosses the plane inside the profile ``mask`` (uint8 (nx, nz) on ``frame``)."""
+    y0 = frame[PROFILE_Y0]
+    if yj >= y0 or mask.shape[0] == 0:
+        return False
+    t = (yi - y0) / (yi - yj)
+    inv = 1.0 / frame[PROFILE_DR]
+    ix = int(math.floor((xi + t * (xj - xi) - frame[PROFILE_OX]) * inv))
+    iz = int(math.floor((zi + t * (zj - zi) - frame[PROFILE_OZ]) * inv))
+    if ix < 0 or iz < 0 or ix >= mask.shape[0] or iz >= mask.shape[1]:
+        return False
+    return mask[ix, iz] != 0
+
+
+@dataclass(frozen=True)
+class CentrePlaneProfile:
+    """mask: uint8 (nx, nz), 1 inside the hull's section by the plane; near: the mask dilated
+    by ``radius``; frame: (origin x, origin z, spacing, y0)."""
+
+    mask: np.ndarray
+    near: np.ndarray
+    frame: np.ndarray
+    radius: float
+
+    @classmethod
+    def of_hull(cls, mesh, spacing: float, radius: float, y0: float = 0.0) -> "CentrePlaneProfile":
+        """Rasterise the closed, outward ``mesh`` at y = y0 with cell ``spacing``; ``radius``:
+        the largest pair distance the loops use (the search radius)."""
+        lo, hi = mesh.bounds
+        pad = radius + 2.0 * spacing
+        xs = np.arange(lo[0] - pad, hi[0] + pad + spacing, spacing)
+        zs = np.arange(lo[2] - pad, hi[2] + pad + spacing, spacing)
+        cx, cz = np.meshgrid(xs + 0.5 * spacing, zs + 0.5 * spacing, indexing="ij")
+        pts = np.stack([cx.ravel(), np.full(cx.size, y0), cz.ravel()], axis=1)
+        mask = (winding_number(pts, mesh) > 0.5).reshape(cx.shape)
+        return cls(mask.astype(np.uint8), _dilate(mask, radius / spacing + 1.0).astype(np.uint8),
+                   np.array([xs[0], zs[0], spacing, y0], dtype=np.float64), float(radius))
+
+    @property
+    def empty(self) -> bool:
+        return not self.mask.any()
+
+    def near_points(self, pos: np.ndarray) -> np.ndarray:
+        """Mask of points (3, n) whose support can hold a pair blocked by the profile: within
+        the radius of the plane and of the profile."""
+        f = self.frame
+        ix = np.floor((pos[0] - f[PROFILE_OX]) / f[PROFILE_DR]).astype(np.int64)
+        iz = np.floor((pos[2] - f[PROFILE_OZ]) / f[PROFILE_DR]).astype(np.int64)
+        ok = (ix >= 0) & (iz >= 0) & (ix < self.near.shape[0]) & (iz < self.near.shape[1])
+        ok &= pos[1] - f[PROFILE_Y0] < self.radius
+        out = np.zeros(pos.shape[1], dtype=bool)
+        out[ok] = self.near[ix[ok], iz[ok]] != 0
+        return out
+
+    def split(self, pos: np.ndarray, targets: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(targets away from the profile, targets near it) for points ``pos`` (3, N)."""
+        near = self.near_points(pos[:, targets])
+        return targets[~near], targets[near]
+
+    @staticmethod
+    def none() -> "CentrePlaneProfile":
+        """No profile: nothing is blocked (the compiled loops' default argument)."""
+        z = np.zeros((0, 0), dtype=np.uint8)
+        return CentrePlaneProfile(z, z, np.array([0.0, 0.0, 1.0, 0.0]), 0.0)
+
+
+def _dilate(mask: np.ndarray, cells: float) -> np.ndarray:
+    """Binary dilation of a 2D mask by a disc of radius ``cells`` raster cells."""
+    out = mask.copy()
+    r = int(math.ceil(cells))
+    nx, nz = mask.shape
+    for a in range(-r, r + 1):
+        for b in range(-r, r + 1):
+            if a * a + b * b > cells * cells:
+                continue
+            src = mask[max(0, -a):nx - max(0, a), max(0, -b):nz - max(0, b)]
+            out[max(0, a):nx - max(0, -a), max(0, b):nz - max(0, -b)] |= src
+    return out
