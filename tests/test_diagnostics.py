@@ -8,6 +8,8 @@ import pytest
 from shipsph import cases
 from shipsph.diagnostics import vorticity
 
+LATTICE = "startup.pack_iterations=0"  # the tanks start packed by default; these tests need the plain lattice
+
 
 @pytest.mark.parametrize("case,args", [("dambreak3d", ["geometry.a_over_dx=6"]),
                                        ("dambreak2d", ["geometry.a_over_dx=10"])])
@@ -35,9 +37,9 @@ def test_curl_of_a_shear_flow():
     assert np.allclose(w[1], 2.5, atol=1e-10) and np.allclose(w[[0, 2]], 0.0, atol=1e-10)
 
 
-@pytest.mark.parametrize("case,args", [("hydrostatic2d", ["geometry.depth_over_dx=20"]),
+@pytest.mark.parametrize("case,args", [("hydrostatic2d", ["geometry.depth_over_dx=20", LATTICE]),
                                        ("hydrostatic3d", ["geometry.depth_over_dx=10", "geometry.width=0.5",
-                                                          "geometry.length=0.5"])])
+                                                          "geometry.length=0.5", LATTICE])])
 def test_free_surface_on_a_still_tank_is_exactly_the_top_layer(case, args):
     from shipsph.diagnostics import free_surface
 
@@ -69,9 +71,9 @@ def test_free_surface_of_a_collapsing_column_includes_its_front_face():
     assert np.all(normal[0, right & ~top] > 0.9)
 
 
-@pytest.mark.parametrize("case,args", [("hydrostatic2d", ["geometry.depth_over_dx=20"]),
+@pytest.mark.parametrize("case,args", [("hydrostatic2d", ["geometry.depth_over_dx=20", LATTICE]),
                                        ("hydrostatic3d", ["geometry.depth_over_dx=10", "geometry.width=0.5",
-                                                          "geometry.length=0.5"])])
+                                                          "geometry.length=0.5", LATTICE])])
 def test_elevation_of_still_water_is_zero_within_a_tenth_of_dx(case, args):
     """The colour-function eta over the whole tank, wall columns included (measured:
     0.008 dx in 2D, 0.031 dx in 3D); without the wall gamma the wall columns are off by ~dx."""
@@ -94,7 +96,7 @@ def test_elevation_follows_a_tilted_surface():
     """Set the standing wave's initial surface by moving particles: eta tracks it."""
     from shipsph.diagnostics import elevation
 
-    sim = cases.build("hydrostatic2d", ["geometry.depth_over_dx=20", "run.progress=false"])
+    sim = cases.build("hydrostatic2d", ["geometry.depth_over_dx=20", LATTICE, "run.progress=false"])
     st = sim.model.store
     dx = sim.model.options.dx
     L, H = sim.config.geometry.length, sim.config.geometry.depth

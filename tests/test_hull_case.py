@@ -62,7 +62,7 @@ def test_bad_hull_inputs_are_refused(tmp_path):
 @pytest.mark.slow
 @pytest.mark.xfail(strict=True, reason="measured (validation/README.md, T/dx = 4, 15 sqrt(H/g)): max|u| 0.028-0.044 "
                    "sqrt(gH) after 3 sqrt(H/g), p error max 7-8 %, Fz 1.00-1.07 rho g V, no particle in the hull; "
-                   "the fastest water is the tank's bottom/side edge circulation (near-wall B_zz/gamma = 1.01), "
+                   "the fastest water is at the tank's bottom/side edge (H/dx = 8 there), not at the hull, "
                    "and blocking the pairs through the keel (R3) made it worse")
 def test_wigley_in_still_water_stays_at_rest():
     import math

@@ -37,10 +37,17 @@ def test_hydrostatic_tank_2d_pressure_surface_and_walls(hydrostatic20):
     assert m["surface_offset_over_dx_max"] < 0.25
 
 
-@pytest.mark.xfail(strict=True, reason="measured max|u| = 0.0103 sqrt(gH) at t = 3-4 sqrt(H/g) (start-up "
-                   "acoustic transient, below 0.01 from t = 4.1 sqrt(H/g)); see validation/README.md")
 def test_hydrostatic_tank_2d_settles_below_one_percent_of_sqrt_gh(hydrostatic20):
     assert hydrostatic20["max_u_after_3T"] < 0.01
+
+
+def test_hydrostatic_tank_2d_at_h_over_dx_40():
+    """The same criteria at twice the resolution (the case default packs the lattice first)."""
+    _, res = run_case("hydrostatic2d", ["geometry.depth_over_dx=40"])
+    m = hydrostatic_metrics(res.rows, depth=1.0, dx=1.0 / 40)
+    assert m["max_u_after_3T"] < 0.01
+    assert m["p_err_rms_end"] < 0.01 and m["p_err_max_end"] < 0.05
+    assert m["penetrations_max"] == 0 and m["surface_offset_over_dx_max"] < 0.25
 
 
 def test_hydrostatic_tank_2d_seed_walls_drift(hydrostatic20):
@@ -99,11 +106,9 @@ def test_dam_break_3d_smoke():
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="measured at H/dx = 15 (validation/README.md): max|u| = 0.019 sqrt(gH) "
-                   "after 3 sqrt(H/g), pressure RMS error 1.25 %; max error 3.8 %, no penetration and the surface "
-                   "within 0.09 dx do meet the criteria. The motion is a steady near-wall convective cell driven "
-                   "by the lattice B_zz / gamma = 1.0107 / 1.0085 in the first two layers against 0.99955 in the "
-                   "bulk (validation/near_wall_moments.py)")
+@pytest.mark.xfail(strict=True, reason="measured at H/dx = 15 (validation/README.md, packed start, the case "
+                   "default): max|u| = 0.0116 sqrt(gH) after 3 sqrt(H/g) (0.0187 from the plain lattice); pressure "
+                   "RMS 0.51 %, max 2.1 %, no penetration and the surface within 0.01 dx meet the criteria")
 def test_hydrostatic_tank_3d():
     _, res = run_case("hydrostatic3d", ["geometry.depth_over_dx=15"])
     m = hydrostatic_metrics(res.rows, depth=1.0, dx=1.0 / 15)

@@ -105,7 +105,7 @@ def test_initial_near_wall_accelerations_match_the_method_prototype(gamma, expec
     gamma of row 1 = 0.703."""
     from shipsph import cases
 
-    sim = cases.build("hydrostatic2d", [f"numerics.gamma={'true' if gamma else 'false'}"])
+    sim = cases.build("hydrostatic2d", [f"numerics.gamma={'true' if gamma else 'false'}", "startup.pack_iterations=0"])
     m = sim.model
     m.prepare()
     k = np.empty_like(m.state)

@@ -51,7 +51,7 @@ class StartupConfig:
     ramp_time: float = spec(0.0, "gravity ramp g(t) = g (1 - cos(pi t/t_r))/2 over this time (0: off)", "s", ge=0.0)
     damping_time: float = spec(0.0, "apply velocity damping u <- u (1 - zeta dt) until this time (0: off)", "s", ge=0.0)
     damping_rate: float = spec(0.0, "damping rate zeta", "1/s", ge=0.0)
-    pack_iterations: int = spec(0, "particle-packing sweeps before the run (Colagrossi et al. 2012): relax the lattice to a consistent distribution next to curved walls (0: off)", ge=0)
+    pack_iterations: int = spec(0, "particle-packing sweeps before the run (Colagrossi et al. 2012): relax the lattice until its zeroth-order consistency E_i ~ 0 next to walls (0: off; the still-water tanks and the hull cases default to 60)", ge=0)
 
 
 @dataclass(frozen=True)

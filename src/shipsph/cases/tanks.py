@@ -8,7 +8,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from shipsph.cases.common import G, Fluid, build_model, hydrostatic_error, time_unit
-from shipsph.config import Config, ConfigError, NumericsConfig, RunConfig, spec
+from shipsph.config import Config, ConfigError, NumericsConfig, RunConfig, StartupConfig, spec
 from shipsph.diagnostics import centre_of_mass, column_top
 from shipsph.geometry import box_tank_quads, lattice_box, rectangle_tank
 from shipsph.simulation import Simulation
@@ -48,7 +48,11 @@ def _tank(cfg: Config, dim: int) -> Simulation:
 def _tank_defaults(name: str, dim: int, depth_over_dx: int) -> Config:
     t = time_unit(1.0)
     geom = TankGeometry(length=2.0 if dim == 2 else 1.0, depth_over_dx=depth_over_dx)
-    return Config(name, geom, NumericsConfig(), run=RunConfig(t_end=15 * t, output_interval=0.25 * t))
+    # still water starts from a packed lattice: the plain lattice leaves the first layers beside
+    # the walls with a zeroth-order error E_i that 2 p_i E_i turns into a force growing with depth,
+    # which no pressure field balances (validation/README.md, near-wall circulation)
+    return Config(name, geom, NumericsConfig(), StartupConfig(pack_iterations=60),
+                  run=RunConfig(t_end=15 * t, output_interval=0.25 * t))
 
 
 def build_hydrostatic2d(cfg: Config) -> Simulation:
