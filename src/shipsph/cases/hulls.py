@@ -103,7 +103,7 @@ def placed_hull(mesh, name: str, draft: float, waterline_z: float, x_centre: flo
 
 def hull_probes(hull, buoyancy: float) -> tuple[dict, object]:
     """The hull's probes (force components on body 1, F_z over the buoyancy, the particles
-    inside the hull by the exact winding number) and the force function they share, which
+    inside the hull by the exact winding number, the largest speed near the hull) and the force function they share, which
     evaluates the forces once per output time."""
     forces = {}
 
@@ -118,7 +118,14 @@ def hull_probes(hull, buoyancy: float) -> tuple[dict, object]:
         near = np.isfinite(distance_to_mesh(pts, hull, m.kernel.radius))
         return int(np.sum(winding_number(pts[near], hull) > 0.5)) if near.any() else 0
 
+    def max_u_near_hull(m):
+        """The largest speed within two support radii of the hull: the hull's own share of
+        max_u, apart from the tank's walls."""
+        near = np.isfinite(distance_to_mesh(m.store.positions.T, hull, 2.0 * m.kernel.radius))
+        return float(np.linalg.norm(m.store.velocities[:, near], axis=0).max()) if near.any() else 0.0
+
     return {
+        "max_u_near_hull": max_u_near_hull,
         "fx_hull": lambda m: force(m, 0),
         "fz_hull": lambda m: force(m, 2),
         "fz_over_buoyancy": lambda m: force(m, 2) / buoyancy,
