@@ -24,7 +24,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from shipsph.neighbours.window import FRAME_CELL, FRAME_OY, FRAME_OZ, cell_window, pruned_strip, row_gap
+from shipsph.neighbours.window import cell_window, strip_range
 from shipsph.backend import device, parallel, prange, serial
 from shipsph.geometry.profile import CentrePlaneProfile, pair_blocked
 from shipsph.kernels import Kernel, kernel_wf
@@ -135,14 +135,9 @@ def _wall_terms(
         px = py = pz = 0.0
         gam = 0.0
         for jz in range(z0, z1):
-            ez = row_gap(zi, jz, frame[FRAME_OZ], frame[FRAME_CELL])
             for jy in range(y0, y1):
-                ey = row_gap(yi, jy, frame[FRAME_OY], frame[FRAME_CELL])
-                sa, sb = pruned_strip(xi, ey * ey + ez * ez, x0, x1, frame)
-                if sb < sa:
-                    continue
-                row = nx * (jy + ny * jz)
-                for k in range(wstart[row + sa], wstart[row + sb + 1]):
+                a, b = strip_range(xi, yi, zi, jy, jz, x0, x1, frame, wstart, nx, ny)
+                for k in range(a, b):
                     rx = wpos[0, k] - xi
                     ry = wpos[1, k] - yi
                     rz = wpos[2, k] - zi

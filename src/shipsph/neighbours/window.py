@@ -4,7 +4,7 @@ Two ways to walk the window:
 
 * ``cell_window`` gives the full (2 reach + 1)^d box of cells, one contiguous x-strip of
   sorted particles per (y, z) row;
-* ``row_gap`` + ``pruned_strip`` shorten each strip to the cells whose box comes within
+* ``strip_range`` (``row_gap`` + ``pruned_strip``) shortens each strip to the cells whose box comes within
   the pruning radius of the particle (a frame from ``CellGrid.scan_frame``), and skip rows
   that cannot hold a neighbour. In 3D with cells of R (1 + skin) / 2 this scans ~780
   candidates per particle instead of ~1 700 (strips stay contiguous, so loops still vectorise).
@@ -54,3 +54,17 @@ def pruned_strip(xi, d2, x0, x1, frame):
     a = int(math.floor((xi - half - frame[FRAME_OX]) * inv))
     b = int(math.floor((xi + half - frame[FRAME_OX]) * inv))
     return max(a, x0), min(b, x1)
+
+
+@device
+def strip_range(xi, yi, zi, jy, jz, x0, x1, frame, start, nx, ny):
+    """The index range [a, b) of row (jy, jz)'s pruned strip in a cell list's ``start`` array
+    (a == b when the row holds no candidate). The one loop header every pruned gather uses."""
+    cell = frame[FRAME_CELL]
+    ez = row_gap(zi, jz, frame[FRAME_OZ], cell)
+    ey = row_gap(yi, jy, frame[FRAME_OY], cell)
+    sa, sb = pruned_strip(xi, ey * ey + ez * ez, x0, x1, frame)
+    if sb < sa:
+        return start[0], start[0]
+    row = nx * (jy + ny * jz)
+    return start[row + sa], start[row + sb + 1]

@@ -29,7 +29,7 @@ from __future__ import annotations
 import numpy as np
 
 from shipsph.geometry.profile import CentrePlaneProfile, pair_blocked
-from shipsph.neighbours.window import FRAME_CELL, FRAME_OY, FRAME_OZ, cell_window, pruned_strip, row_gap
+from shipsph.neighbours.window import cell_window, strip_range
 from shipsph.backend import parallel, prange
 from shipsph.kernels import kernel_wf
 from shipsph.physics.linalg import sym_inverse_guarded
@@ -55,7 +55,6 @@ def _make_gradients(blocking: bool):
         inv_h2, kc, r2max = prm[INV_H2], prm[KC], prm[R2]
         dim = int(prm[DIM])
         nx, ny = shape[0], shape[1]
-        oy, oz, csize = frame[FRAME_OY], frame[FRAME_OZ], frame[FRAME_CELL]
         for t in prange(targets.size):
             i = targets[t]
             xi, yi, zi, rhoi = data[0, i], data[1, i], data[2, i], data[6, i]
@@ -63,14 +62,9 @@ def _make_gradients(blocking: bool):
             bxx = bxy = bxz = byy = byz = bzz = 0.0
             gx = gy = gz = 0.0
             for jz in range(z0, z1):
-                ez = row_gap(zi, jz, oz, csize)
                 for jy in range(y0, y1):
-                    ey = row_gap(yi, jy, oy, csize)
-                    sa, sb = pruned_strip(xi, ey * ey + ez * ez, x0, x1, frame)
-                    if sb < sa:
-                        continue
-                    row = nx * (jy + ny * jz)
-                    for j in range(np.uint64(start[row + sa]), np.uint64(start[row + sb + 1])):
+                    a, b = strip_range(xi, yi, zi, jy, jz, x0, x1, frame, start, nx, ny)
+                    for j in range(np.uint64(a), np.uint64(b)):
                         dx = data[0, j] - xi
                         dy = data[1, j] - yi
                         dz = data[2, j] - zi
@@ -114,7 +108,6 @@ def _make_fluid_rates(blocking: bool):
         inv_h2, kc, r2max = prm[INV_H2], prm[KC], prm[R2]
         dhc0, ahc0r0 = prm[DELTA_HC0], prm[ALPHA_HC0_RHO0]
         nx, ny = shape[0], shape[1]
-        oy, oz, csize = frame[FRAME_OY], frame[FRAME_OZ], frame[FRAME_CELL]
         for t in prange(targets.size):
             i = targets[t]
             xi, yi, zi = data[0, i], data[1, i], data[2, i]
@@ -126,14 +119,9 @@ def _make_fluid_rates(blocking: bool):
             px = py = pz = 0.0
             vx = vy = vz = 0.0
             for jz in range(z0, z1):
-                ez = row_gap(zi, jz, oz, csize)
                 for jy in range(y0, y1):
-                    ey = row_gap(yi, jy, oy, csize)
-                    sa, sb = pruned_strip(xi, ey * ey + ez * ez, x0, x1, frame)
-                    if sb < sa:
-                        continue
-                    row = nx * (jy + ny * jz)
-                    for j in range(np.uint64(start[row + sa]), np.uint64(start[row + sb + 1])):
+                    a, b = strip_range(xi, yi, zi, jy, jz, x0, x1, frame, start, nx, ny)
+                    for j in range(np.uint64(a), np.uint64(b)):
                         dx = data[0, j] - xi
                         dy = data[1, j] - yi
                         dz = data[2, j] - zi
