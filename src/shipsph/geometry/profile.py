@@ -11,8 +11,13 @@ profile, the hull's section by the plane.
 
 The profile is rasterised once (winding number of the closed hull at y = y0) on a grid of
 spacing ``dx / 4``; ``near`` is the profile dilated by the search radius, which flags the
-few particles whose sums can meet a blocked pair (2 % of the fluid for a Wigley hull at
-T/dx = 4) so that only they take the slower blocking variant of the loops.
+particles whose sums can meet a blocked pair (24 % of the fluid for a Wigley hull at
+T/dx = 4, the whole band under the keel; 2.3 % actually have one) so that only they take
+the slower blocking variant of the loops.
+
+The wall clamp and the penetration count always use the profile. The SUMS use it only with
+``numerics.centre_plane_blocking`` (off by default): blocking leaves the flagged particles'
+supports open along the keel's shadow, which measured worse (validation/README.md).
 """
 
 from __future__ import annotations
