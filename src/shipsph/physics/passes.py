@@ -30,7 +30,7 @@ import numpy as np
 
 from shipsph.geometry.profile import CentrePlaneProfile, pair_blocked
 from shipsph.neighbours.window import cell_window, strip_range
-from shipsph.backend import parallel, prange
+from shipsph.backend import device, parallel, prange
 from shipsph.kernels import kernel_wf
 from shipsph.physics.linalg import sym_inverse_guarded
 from shipsph.physics.params import (
@@ -44,6 +44,22 @@ from shipsph.physics.params import (
     LMIN_MIN,
     R2,
 )
+
+
+@device
+def _pair(data, j, xi, yi, zi, kid, inv_h2, kc, r2max, blocking, mask, pframe):
+    """The head both passes share for partner j: r_ji, |r_ji|^2, F_ij and whether the pair
+    counts (inside the support, not i itself, and - when ``blocking``, a compile-time constant
+    of the caller - not through the centre-plane profile)."""
+    dx = data[0, j] - xi
+    dy = data[1, j] - yi
+    dz = data[2, j] - zi
+    r2 = dx * dx + dy * dy + dz * dz
+    w, f = kernel_wf(kid, r2, inv_h2, kc)
+    inside = r2 < r2max and r2 > 0.0
+    if blocking:
+        inside = inside and not pair_blocked(xi, yi, zi, data[0, j], data[1, j], data[2, j], mask, pframe)
+    return dx, dy, dz, r2, f, inside
 
 
 def _make_gradients(blocking: bool):
@@ -65,15 +81,8 @@ def _make_gradients(blocking: bool):
                 for jy in range(y0, y1):
                     a, b = strip_range(xi, yi, zi, jy, jz, x0, x1, frame, start, nx, ny)
                     for j in range(np.uint64(a), np.uint64(b)):
-                        dx = data[0, j] - xi
-                        dy = data[1, j] - yi
-                        dz = data[2, j] - zi
-                        r2 = dx * dx + dy * dy + dz * dz
-                        w, f = kernel_wf(kid, r2, inv_h2, kc)
-                        inside = r2 < r2max and r2 > 0.0
-                        if blocking:
-                            inside = inside and not pair_blocked(xi, yi, zi, data[0, j], data[1, j], data[2, j],
-                                                                 mask, pframe)
+                        dx, dy, dz, r2, f, inside = _pair(data, j, xi, yi, zi, kid, inv_h2, kc, r2max,
+                                                          blocking, mask, pframe)
                         fv = f * vol[j] if inside else 0.0
                         bxx += fv * dx * dx
                         bxy += fv * dx * dy
@@ -122,15 +131,8 @@ def _make_fluid_rates(blocking: bool):
                 for jy in range(y0, y1):
                     a, b = strip_range(xi, yi, zi, jy, jz, x0, x1, frame, start, nx, ny)
                     for j in range(np.uint64(a), np.uint64(b)):
-                        dx = data[0, j] - xi
-                        dy = data[1, j] - yi
-                        dz = data[2, j] - zi
-                        r2 = dx * dx + dy * dy + dz * dz
-                        w, f = kernel_wf(kid, r2, inv_h2, kc)
-                        inside = r2 < r2max and r2 > 0.0
-                        if blocking:
-                            inside = inside and not pair_blocked(xi, yi, zi, data[0, j], data[1, j], data[2, j],
-                                                                 mask, pframe)
+                        dx, dy, dz, r2, f, inside = _pair(data, j, xi, yi, zi, kid, inv_h2, kc, r2max,
+                                                          blocking, mask, pframe)
                         fv = f * vol[j] if inside else 0.0
                         inv_r2 = 1.0 / r2 if inside else 0.0
                         du = data[3, j] - ui
