@@ -2,9 +2,13 @@
 
 from __future__ import annotations
 
+import json
+from pathlib import Path
+
 import numpy as np
 
 from shipsph.geometry import lattice_box
+from shipsph.io import list_checkpoints, read_checkpoint, read_vtkhdf
 from shipsph.kernels import make_kernel
 from shipsph.neighbours import CellGrid, build_cell_list
 from shipsph.particles import ParticleStore
@@ -37,3 +41,23 @@ def interior_mask(st, n_side: int, dx: float, dim: int, margin: float) -> np.nda
         c = st.positions[a]
         ok &= (c > margin) & (c < L - margin)
     return ok
+
+
+def same_outputs(a: Path, b: Path):
+    """Two run folders hold bitwise-equal diagnostics, snapshots (matched by global id) and last checkpoints."""
+    assert (a / "diagnostics.csv").read_text() == (b / "diagnostics.csv").read_text()
+    sa = json.loads((a / "particles.vtkhdf.series").read_text())
+    sb = json.loads((b / "particles.vtkhdf.series").read_text())
+    assert sa == sb
+    for entry in sa["files"]:
+        pa, fa, ta = read_vtkhdf(a / entry["name"])
+        pb, fb, tb = read_vtkhdf(b / entry["name"])
+        oa, ob = np.argsort(fa["global_id"]), np.argsort(fb["global_id"])
+        assert ta == tb
+        assert np.array_equal(pa[oa], pb[ob]), entry["name"]
+        for k in fa:
+            assert np.array_equal(fa[k][oa], fb[k][ob]), (entry["name"], k)
+    ca, _ = read_checkpoint(list_checkpoints(a / "checkpoints")[-1])
+    cb, _ = read_checkpoint(list_checkpoints(b / "checkpoints")[-1])
+    for k in ca:
+        assert np.array_equal(ca[k], cb[k]), k

@@ -8,12 +8,12 @@ import signal
 import subprocess
 import sys
 import time
-from pathlib import Path
 
 import numpy as np
 import pytest
 
-from shipsph.io import CheckpointError, list_checkpoints, read_checkpoint, read_vtkhdf
+from helpers import same_outputs
+from shipsph.io import CheckpointError, list_checkpoints, read_checkpoint
 
 CASE = ["dambreak2d", "--set", "geometry.a_over_dx=10", "--set", "run.t_end=1.2",
         "--set", "run.output_interval=0.1", "--set", "run.snapshot_every=4", "--set", "run.progress=true"]
@@ -30,25 +30,6 @@ def reference(tmp_path_factory):
     res = subprocess.run(_cmd("--out", str(out)), capture_output=True, text=True)
     assert res.returncode == 0, res.stderr
     return out
-
-
-def _same_outputs(a: Path, b: Path):
-    assert (a / "diagnostics.csv").read_text() == (b / "diagnostics.csv").read_text()
-    sa = json.loads((a / "particles.vtkhdf.series").read_text())
-    sb = json.loads((b / "particles.vtkhdf.series").read_text())
-    assert sa == sb
-    for entry in sa["files"]:
-        pa, fa, ta = read_vtkhdf(a / entry["name"])
-        pb, fb, tb = read_vtkhdf(b / entry["name"])
-        oa, ob = np.argsort(fa["global_id"]), np.argsort(fb["global_id"])
-        assert ta == tb
-        assert np.array_equal(pa[oa], pb[ob]), entry["name"]
-        for k in fa:
-            assert np.array_equal(fa[k][oa], fb[k][ob]), (entry["name"], k)
-    ca, _ = read_checkpoint(list_checkpoints(a / "checkpoints")[-1])
-    cb, _ = read_checkpoint(list_checkpoints(b / "checkpoints")[-1])
-    for k in ca:
-        assert np.array_equal(ca[k], cb[k]), k
 
 
 def _wait_for(predicate, proc, timeout=120.0):
@@ -75,7 +56,7 @@ def test_killed_run_resumes_bit_for_bit(reference, tmp_path):
     res = subprocess.run(_cmd("--out", str(out), "--resume", "auto"), capture_output=True, text=True)
     assert res.returncode == 0, res.stderr
     assert "resumed from" in res.stderr, f"kill after step {kill_after}: {res.stderr}"
-    _same_outputs(reference, out)
+    same_outputs(reference, out)
 
 
 def test_sigint_leaves_a_valid_checkpoint_and_resumes_bit_for_bit(reference, tmp_path):
@@ -102,7 +83,7 @@ def test_sigint_leaves_a_valid_checkpoint_and_resumes_bit_for_bit(reference, tmp
     assert json.loads((out / "status.json").read_text())["state"] == "interrupted"
     res = subprocess.run(_cmd("--out", str(out), "--resume", "auto"), capture_output=True, text=True)
     assert res.returncode == 0, res.stderr
-    _same_outputs(reference, out)
+    same_outputs(reference, out)
 
 
 def test_checkpoint_is_independent_of_particle_order(tmp_path):

@@ -8,18 +8,36 @@ LLVM may vectorise the pair reductions. ``nnan``/``ninf`` stay off, so NaN guard
 working. Reassociation changes the summation grouping but not its dependence on the
 data: the result is still a pure function of the (cell, id)-sorted neighbour order,
 which is what makes runs reproducible across thread and rank counts.
+
+Cached code only: with ``reassoc`` a ``parallel=True`` kernel that a process compiles itself
+and the same kernel loaded from numba's on-disk cache round differently (1e-13 after two
+steps; the loaded gufunc is re-linked and re-optimised, numba issues #8085 and #10617), so a
+restart after a cold first run, or MPI ranks of which one compiled, would not be bitwise
+equal. Dropping ``reassoc`` removes the difference but halves the throughput (measured), so
+instead every parallel kernel runs code loaded from the cache: a signature missing from the
+cache is compiled by a child process, under a file lock, and then loaded (``CachedKernel``).
 """
 
 from __future__ import annotations
 
+import importlib
 import os
+import pickle
+import subprocess
+import sys
+import warnings
+from contextlib import contextmanager
 
 import numba
 from numba import njit, prange
+from numba._dispatcher import compute_fingerprint
 
 FASTMATH = {"reassoc", "contract", "arcp", "nsz"}
 
-__all__ = ["device", "serial", "parallel", "prange", "set_threads", "get_threads", "threading_info"]
+__all__ = ["device", "serial", "parallel", "prange", "set_threads", "get_threads", "threading_info", "CachedKernel"]
+
+#: every parallel kernel by a key its module recreates on import (the child finds it there)
+_REGISTRY: dict[str, "CachedKernel"] = {}
 
 
 def device(fn):
@@ -33,8 +51,102 @@ def serial(fn):
 
 
 def parallel(fn):
-    """Compile a threaded gather loop (``prange`` over particles)."""
-    return njit(cache=True, parallel=True, fastmath=FASTMATH)(fn)
+    """Compile a threaded gather loop (``prange`` over particles); it runs cached code only."""
+    dispatcher = njit(cache=True, parallel=True, fastmath=FASTMATH)(fn)
+    if not hasattr(dispatcher, "overloads"):  # NUMBA_DISABLE_JIT: plain Python
+        return dispatcher
+    name = f"{fn.__module__}.{fn.__qualname__}"
+    key = f"{name}#{sum(k.startswith(name + '#') for k in _REGISTRY)}"  # closures: creation order
+    kernel = CachedKernel(dispatcher, key)
+    _REGISTRY[key] = kernel
+    return kernel
+
+
+class CachedKernel:
+    """A ``parallel=True`` dispatcher that executes only code loaded from numba's cache.
+
+    The first call with new argument types makes sure the signature is in the on-disk cache
+    (compiling it in a child process if not) and loads it from there; later calls cost one
+    C-level fingerprint per argument (about 0.1 us) on top of numba's own dispatch.
+    """
+
+
+    def __init__(self, dispatcher, key: str):
+        self.dispatcher = dispatcher
+        self.key = key
+        self._seen: set = set()
+        self.__wrapped__ = dispatcher.py_func
+        self.__name__ = dispatcher.py_func.__name__
+        self.__doc__ = dispatcher.py_func.__doc__
+
+    def __call__(self, *args):
+        try:
+            fingerprint = tuple(map(compute_fingerprint, args))
+        except (TypeError, ValueError, NotImplementedError):  # a type without a fast fingerprint
+            fingerprint = tuple(self.dispatcher.typeof_pyval(a) for a in args)
+        if fingerprint not in self._seen:
+            self.load(tuple(self.dispatcher.typeof_pyval(a) for a in args))
+            self._seen.add(fingerprint)
+        return self.dispatcher(*args)
+
+    def load(self, sig: tuple) -> None:
+        """Load the compiled code for argument types ``sig``, compiling it in a child if needed."""
+        d = self.dispatcher
+        if sig in d.overloads:
+            return
+        cache = d._cache
+        if getattr(cache, "_enabled", False) and hasattr(cache, "_cache_file"):
+            with _compile_lock(cache._cache_path):
+                for _ in range(2):  # a second try if another process rewrote the index meanwhile
+                    if _in_cache(d, sig):
+                        break
+                    _compile_in_child(self, sig)
+                else:
+                    if not _in_cache(d, sig):
+                        warnings.warn(
+                            f"shipsph: could not compile {self.key} into numba's cache in a child "
+                            "process; compiling it here, so this run may differ at round-off "
+                            "from runs that load it from the cache", RuntimeWarning, stacklevel=3)
+        d.compile(sig)
+
+
+def _in_cache(dispatcher, sig: tuple) -> bool:
+    cache = dispatcher._cache
+    key = cache._index_key(sig, dispatcher.targetctx.codegen())
+    return key in cache._cache_file._load_index()
+
+
+@contextmanager
+def _compile_lock(directory: str):
+    """Serialise cache writes across processes (MPI ranks, test subprocesses) where possible."""
+    try:
+        import fcntl
+        os.makedirs(directory, exist_ok=True)
+        fh = open(os.path.join(directory, ".shipsph-compile.lock"), "a")
+    except (ImportError, OSError):
+        yield
+        return
+    with fh:
+        fcntl.flock(fh, fcntl.LOCK_EX)
+        try:
+            yield
+        finally:
+            fcntl.flock(fh, fcntl.LOCK_UN)
+
+
+def _compile_in_child(kernel: CachedKernel, sig: tuple) -> None:
+    payload = pickle.dumps({"path": list(sys.path), "module": kernel.__wrapped__.__module__,
+                            "key": kernel.key, "sig": sig})
+    code = "from shipsph.backend.cpu import _child_compile; _child_compile()"
+    subprocess.run([sys.executable, "-c", code], input=payload, capture_output=True, check=False)
+
+
+def _child_compile() -> None:
+    """Entry point of the compiling child: compile one kernel signature into the cache."""
+    job = pickle.loads(sys.stdin.buffer.read())
+    sys.path[:] = job["path"]
+    importlib.import_module(job["module"])
+    _REGISTRY[job["key"]].dispatcher.compile(job["sig"])
 
 
 def set_threads(n: int | None) -> int:
