@@ -125,3 +125,35 @@ def test_stream_ramp_is_smooth_and_reaches_the_speed():
     a = np.array([s.acceleration(x) for x in t])
     assert np.allclose(np.gradient(v, t)[1:-1], a[1:-1], atol=1e-5 * 2.0)  # central differences
     assert buffer_length(0.399, 0.1) == pytest.approx(0.5)
+
+
+def test_relaxation_zone_damps_only_the_vertical_velocity_along_a_smooth_taper():
+    from shipsph.physics import RelaxationZone
+
+    zone = RelaxationZone(1.0, 2.0, 50.0)
+    x = np.array([0.5, 1.0, 2.0, 3.0, 4.0])
+    pos = np.vstack([x, np.zeros(5), np.zeros(5)])
+    vel = np.vstack([np.full(5, 3.0), np.ones(5), np.full(5, -0.2)])
+    a = zone.accelerations(0.0, pos, vel)
+    assert np.all(a[:2] == 0.0)  # the stream and the lateral velocity are left alone
+    assert np.allclose(a[2], [10.0, 10.0, 5.0, 0.0, 0.0])  # -sigma w, sigma = 50 -> 25 (mid) -> 0
+    xs = np.linspace(0.9, 3.1, 2201)
+    s = zone.sigma(xs)
+    assert np.all(np.diff(s) <= 1e-12) and np.max(np.abs(np.diff(s, 2))) < 1e-3 * 50  # monotone, C1
+
+
+def test_inflow_relaxation_removes_most_of_the_stationary_inflow_train():
+    """Still stream (no patch load), lambda/dx = 16: the level step between the exact hydrostatic
+    buffer and the settled free-surface layer radiates a stationary train of the stream's own
+    wavelength, 0.05 dx high without the zone (measured); with it the largest deviation of the
+    level along the channel must drop by at least 30 % (measured 0.028 dx, -45 %)."""
+    common = ["geometry.p0=1e-9", "geometry.lambda_over_dx=16", "geometry.downstream=3", "run.t_end=3.2",
+              "run.progress=false"]
+    late = {}
+    for length in (0.0, 1.0):
+        sim = build("kelvin2d", common + [f"geometry.inflow_relaxation={length}"])
+        res = sim.run()
+        eta = res.column("eta_max") / sim.model.options.dx
+        late[length] = float(np.mean(eta[len(eta) * 2 // 3:]))
+    assert late[0.0] > 0.03, late  # the train is there to remove
+    assert late[1.0] < 0.7 * late[0.0], late

@@ -42,6 +42,7 @@ class NumericsConfig:
     clamp_distance: float = spec(0.25, "clamp distance from the wall", "dx", gt=0.0, lt=1.0)
     visibility: float = spec(0.0, "R3 element visibility: ignore wall elements whose plane lies more than this behind the particle (thin bodies; 0: off, every element in the support counts, which keeps the boundary integral consistent at convex edges)", "dx", ge=0.0)
     centre_plane_blocking: bool = spec(False, "R3 for half hulls: drop from the SPH sums the pairs (particle-image, particle-wall element) whose segment crosses the symmetry plane inside the hull's centre-plane profile. Off by default: it leaves the blocked particles' supports open along the keel's shadow and the symmetric pressure sum then pushes them onto the hull (Wigley T/dx = 4: 24x the clamp events, 10x max|u|, validation/README.md). The wall clamp ignores far-side elements either way")
+    inflow_relaxation_rate: float = spec(10.0, "channels: damping rate of the vertical velocity at the inflow end of the relaxation zone (geometry.inflow_relaxation), falling smoothly to 0 along it; it lets the free-surface layer coming out of the exact hydrostatic buffer settle without radiating a stationary wave (0: off)", "sqrt(g/H)", ge=0.0)
     skin: float = spec(0.2, "neighbour-list skin as a fraction of the support radius", gt=0.0, le=1.0)
     threads: int = spec(0, "compute threads (0: all cores)", ge=0)
 

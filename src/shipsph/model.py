@@ -109,7 +109,7 @@ class Model:
         self.ghosts = self.ghost_src = np.zeros(0, dtype=np.int64)
         self.openings = None  # OpenBoundaries of a channel (inflow/outflow buffers)
         self.inflow = self.outflow = np.zeros(0, dtype=np.int64)
-        self.forcing: list = []  # external body-force fields: .accelerations(t, pos (3, k)) -> (3, k)
+        self.forcing: list = []  # external body-force fields: .accelerations(t, pos (3, k), vel (3, k)) -> (3, k)
         # a half hull's centre-plane profile (geometry.profile): the clamp and the penetration count
         # ignore the wall elements behind it; with options.block_pairs the sums drop the pairs through it
         self.profile = None
@@ -248,7 +248,7 @@ class Model:
             gamma[gh] = 1.0
         finish_rates(data[:7, :n], self.gradp[:, :n], self.visc[:, :n], drho, gamma, g, out)
         for field in self.forcing:
-            out[3:6, tg] += field.accelerations(t, data[0:3, tg])
+            out[3:6, tg] += field.accelerations(t, data[0:3, tg], data[3:6, tg])
         if ob is not None:
             ob.set_rates(t, data, self.inflow, self.outflow, out)
         if self.domain is not None:  # the halos advance with their owners' rates

@@ -33,7 +33,7 @@ from shipsph.config import Config, ConfigError, NumericsConfig, RunConfig, spec
 from shipsph.diagnostics import elevation
 from shipsph.geometry import channel_mesh, distance_to_mesh, fill_box_around, lattice_box
 from shipsph.particles import FLUID, INFLOW, OUTFLOW
-from shipsph.physics import PressurePatch, hydrostatic_density
+from shipsph.physics import PressurePatch, RelaxationZone, hydrostatic_density
 from shipsph.simulation import Simulation
 
 
@@ -52,6 +52,7 @@ class Channel:
     speed: float
     ramp_time: float
     outflow: str = "level"
+    relaxation: float = 0.0  # length of the inflow relaxation zone [m] (0: none)
 
 
 def whole(length: float, dx: float) -> float:
@@ -105,6 +106,9 @@ def stream_model(cfg: Config, ch: Channel, body=None):
     level = ch.depth if ch.outflow == "level" else None
     model.openings = OpenBoundaries(Stream(ch.speed, ch.ramp_time), 0.0, ch.length, lb, ids.size, sp.rho0, sp.c0,
                                     outflow_level=level, gravity=G, first_slot=int(ids[0]), slot_layer=layer)
+    if ch.relaxation > 0.0 and nc.inflow_relaxation_rate > 0.0:
+        rate = nc.inflow_relaxation_rate * math.sqrt(G / ch.depth)
+        model.forcing.append(RelaxationZone(0.0, min(ch.relaxation, ch.length), rate))
     model.drop_ghosts()  # index the buffers
     return model
 
@@ -151,6 +155,7 @@ class ChannelGeometry:
     depth_over_dx: int = spec(10, "resolution H/dx", ge=4)
     symmetry: bool = spec(True, "3D: simulate y >= 0 with a symmetry plane at y = 0")
     outflow: str = spec("level", "outflow buffer: 'level' (pressure hydrostatic w.r.t. the still level; subcritical streams) or 'free' (velocity and density frozen)", choices=("level", "free"))
+    inflow_relaxation: float = spec(1.0, "length of the inflow relaxation zone (vertical velocity damped, numerics.inflow_relaxation_rate; 0: none)", "H", ge=0.0)
 
 
 def _channel(cfg: Config, dim: int) -> Simulation:
@@ -159,7 +164,8 @@ def _channel(cfg: Config, dim: int) -> Simulation:
     dx = H / g.depth_over_dx
     half = 0.5 * g.width * H
     ch = Channel(dim, dx, H, whole(g.length * H, dx), 0.0 if g.symmetry else -half, half, g.wall_height * H,
-                 g.symmetry and dim == 3, g.froude * math.sqrt(G * H), g.ramp_time * time_unit(H), g.outflow)
+                 g.symmetry and dim == 3, g.froude * math.sqrt(G * H), g.ramp_time * time_unit(H), g.outflow,
+                 g.inflow_relaxation * H)
     return Simulation(stream_model(cfg, ch), cfg, stream_probes(ch), reference={"z_still": H, "U": ch.speed})
 
 
@@ -183,6 +189,7 @@ class KelvinGeometry:
     depth: float = spec(0.5, "water depth", "lambda", gt=0.0)
     ramp_time: float = spec(1.0, "stream and patch ramped from rest over this time", "lambda/U", ge=0.0)
     lambda_over_dx: int = spec(32, "resolution: wavelength 2 pi U^2/g over dx", ge=8)
+    inflow_relaxation: float = spec(1.0, "length of the inflow relaxation zone (vertical velocity damped, numerics.inflow_relaxation_rate; 0: none); at most the region upstream of the patch", "lambda", ge=0.0)
 
 
 def kelvin_wavelength(U: float, depth: float) -> float:
@@ -200,8 +207,11 @@ def _kelvin(cfg: Config, dim: int) -> Simulation:
     dx = lam / g.lambda_over_dx
     H = g.depth * lam
     x_patch = g.upstream * lam
+    if g.inflow_relaxation > g.upstream:
+        raise ConfigError(f"geometry.inflow_relaxation = {g.inflow_relaxation:g}: the relaxation zone must end "
+                          f"upstream of the patch (geometry.upstream = {g.upstream:g} wavelengths).")
     ch = Channel(dim, dx, H, whole((g.upstream + g.downstream) * lam, dx), 0.0, g.half_width * lam, 2.0 * H,
-                 dim == 3, U, g.ramp_time * lam / U)
+                 dim == 3, U, g.ramp_time * lam / U, relaxation=g.inflow_relaxation * lam)
     model = stream_model(cfg, ch)
     patch = PressurePatch(g.p0 * RHO0 * G * g.b, g.b, x_patch, 0.0, H - 4 * dx, H - 2 * dx, RHO0, dim,
                           ramp_time=ch.ramp_time)

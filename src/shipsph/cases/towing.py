@@ -19,7 +19,7 @@ import numpy as np
 from shipsph.cases.channel import Channel, stream_model, stream_probes, whole
 from shipsph.cases.common import G, RHO0
 from shipsph.cases.hulls import HullShape, hull_probes, placed_hull, scaled_hull
-from shipsph.config import Config, NumericsConfig, RunConfig, StartupConfig, spec
+from shipsph.config import Config, ConfigError, NumericsConfig, RunConfig, StartupConfig, spec
 from shipsph.geometry import particulars
 from shipsph.simulation import Simulation
 
@@ -33,6 +33,7 @@ class TowingGeometry(HullShape):
     half_width: float = spec(0.5, "tank half width (side wall at y = half_width, symmetry plane at y = 0)", "L", gt=0.0)
     ramp_time: float = spec(0.5, "stream ramped from rest over this time", "L/U", ge=0.0)
     draft_over_dx: int = spec(4, "resolution T/dx", ge=2)
+    inflow_relaxation: float = spec(0.2, "length of the inflow relaxation zone (vertical velocity damped, numerics.inflow_relaxation_rate; 0: none); at most the region upstream of the bow", "L", ge=0.0)
 
 
 def build_towing(cfg: Config) -> Simulation:
@@ -47,7 +48,11 @@ def build_towing(cfg: Config) -> Simulation:
     half = whole(g.half_width * L, dx)
     hull = placed_hull(mesh, name, T, H, x_centre, [0.0, -half, 0.0], [length, half, np.inf], dx)
     wall_height = max(float(hull.bounds[1][2]), H + 0.25 * L)
-    ch = Channel(3, dx, H, length, 0.0, half, wall_height, True, U, g.ramp_time * L / U)
+    if g.inflow_relaxation >= g.upstream:
+        raise ConfigError(f"geometry.inflow_relaxation = {g.inflow_relaxation:g}: the relaxation zone must end "
+                          f"upstream of the bow (geometry.upstream = {g.upstream:g} L).")
+    ch = Channel(3, dx, H, length, 0.0, half, wall_height, True, U, g.ramp_time * L / U,
+                 relaxation=g.inflow_relaxation * L)
     model = stream_model(cfg, ch, body=hull)
     p = particulars(hull, T, baseline=H - T)
     wetted = 0.5 * p.wetted_surface  # the simulated half

@@ -3,7 +3,7 @@
 No numba import here: loops are compiled through ``shipsph.backend``.
 """
 
-from shipsph.physics.forcing import PressurePatch
+from shipsph.physics.forcing import PressurePatch, RelaxationZone
 from shipsph.physics.ramps import ramp, ramp_rate
 from shipsph.physics.eos import pressure_from_density, hydrostatic_density
 from shipsph.physics.params import SchemeParams, pack_params
@@ -26,6 +26,7 @@ __all__ = [
     "renormalisation_matrix",
     "time_step",
     "PressurePatch",
+    "RelaxationZone",
     "ramp",
     "ramp_rate",
 ]

@@ -6,6 +6,18 @@ Psi = (p_s/rho0) s(z), s = 0 below z_a, 1 above z_b and a smooth step between, m
 P = p + rho0 Psi the pressure of the problem with the surface pressure p_s (exact in the
 continuum while the surface stays above z_b). The strength ramps with ``ramp_time`` like
 the stream so the start is smooth.
+
+RelaxationZone (METHOD 3, the inflow of a free-surface channel): the buffer's lattice is the
+exact hydrostatic one, the fluid's free-surface layer settles a few hundredths of dx away
+from it, and in a stream that level step radiates a stationary wave train of the stream's
+own wavelength 2 pi U^2/g (measured, no patch, lambda/dx = 32: 0.03 dx, 4 waves long; in 3D
+it is as large as the divergent Kelvin waves). The zone damps the vertical velocity,
+a_z = -sigma(x) w, with sigma = rate at the inflow falling to 0 along a C2 quintic over
+``length``: the layer settles gradually inside the zone and the level change is spread over
+more than a wavelength, which does not excite the stationary wave. The stream (u) is not
+touched.
+
+Every field takes (t, positions (3, k), velocities (3, k)) and returns accelerations (3, k).
 """
 
 from __future__ import annotations
@@ -48,7 +60,7 @@ class PressurePatch:
         r2 = (x - self.x0) ** 2 + ((y - self.y0) ** 2 if self.dim == 3 else 0.0)
         return self.strength(t) * np.exp(-r2 / self.b**2)
 
-    def accelerations(self, t: float, pos: np.ndarray) -> np.ndarray:
+    def accelerations(self, t: float, pos: np.ndarray, vel: np.ndarray) -> np.ndarray:
         """-grad Psi at the points pos (3, n) [m/s^2]."""
         x, y, z = pos
         ps = self.surface_pressure(x, y, t) / self.rho0
@@ -58,4 +70,22 @@ class PressurePatch:
         out[0] = c * (x - self.x0) * ps * s
         out[1] = c * (y - self.y0) * ps * s if self.dim == 3 else 0.0
         out[2] = -ps * ds
+        return out
+
+
+@dataclass(frozen=True)
+class RelaxationZone:
+    """Damping of the vertical velocity from x_start [m] (rate [1/s]) to 0 at x_start + length."""
+
+    x_start: float
+    length: float
+    rate: float
+
+    def sigma(self, x):
+        s, _ = _smoothstep(x, self.x_start, self.x_start + self.length)
+        return self.rate * (1.0 - s)
+
+    def accelerations(self, t: float, pos: np.ndarray, vel: np.ndarray) -> np.ndarray:
+        out = np.zeros_like(pos)
+        out[2] = -self.sigma(pos[0]) * vel[2]
         return out
