@@ -25,6 +25,7 @@ import numpy as np
 from shipsph.cases import build, load_config
 from shipsph.config import ConfigError
 from shipsph.diagnostics import elevation, vorticity
+from shipsph.diagnostics.linear_waves import patch_elevation
 from shipsph.diagnostics.waves import WaveField, cusp_angle, wave_cut, wavelength
 from shipsph.files import write_text_atomic
 from shipsph.geometry import winding_number
@@ -86,6 +87,21 @@ def _grid(model, dx: float):
     return xs, np.arange(y.min(), y.max() + 0.25 * dx, dx)
 
 
+def _patch_measures(xs, ys, mean, ref: dict, window: tuple[float, float], dim: int) -> dict:
+    """The Kelvin-case measures of a mean elevation field: the wavelength along the track in
+    ``window`` and, in 3D, the cusp-line half-angle (METHOD 9.5)."""
+    lam, xp = float(ref["wavelength"]), float(ref["x_patch"])
+    measured, waves = wavelength(xs, wave_cut(xs, ys, mean, float(ys[0])), *window)
+    out = {"wavelength_theory": lam, "wavelength_measured": measured, "waves_measured": waves,
+           "wavelength_error": measured / lam - 1.0 if waves else math.nan, "wavelength_window_x": list(window),
+           "trough": float(np.nanmin(mean)), "crest_behind": float(np.nanmax(mean[xs > xp]))}
+    if dim == 3 and "kelvin_half_angle_deg" in ref:
+        angle, _, _ = cusp_angle(xs, ys, mean, xp, 0.0, xp + 1.0 * lam, window[1], y_min=0.25 * lam,
+                                 envelope=0.5 * lam)
+        out.update(cusp_angle_deg=angle, cusp_angle_theory_deg=float(ref["kelvin_half_angle_deg"]))
+    return out
+
+
 def post(run_dir, window_start: float | None = None, cuts_y=(), slab_x: float | None = None) -> dict:
     """Recompute the wave field and figures of a finished (or running) run.
 
@@ -99,7 +115,8 @@ def post(run_dir, window_start: float | None = None, cuts_y=(), slab_x: float | 
     sim = build(cfg)
     model = sim.model
     ref_path = run_dir / "reference.json"
-    ref = json.loads(ref_path.read_text()) if ref_path.is_file() else {}
+    ref = dict(sim.reference)  # the rebuilt case's, completed by what the run wrote
+    ref.update(json.loads(ref_path.read_text()) if ref_path.is_file() else {})
     files = snapshots(run_dir)
     t_last = files[-1][1]
     t0 = 0.6 * t_last if window_start is None else float(window_start)
@@ -136,25 +153,41 @@ def post(run_dir, window_start: float | None = None, cuts_y=(), slab_x: float | 
         cuts_y = [0.0]
     cuts = [(f"y = {y:.3g} m", xs, wave_cut(xs, ys, mean, y), wave_cut(xs, ys, rms, y)) for y in cuts_y]
     lines = []
+    theory = None
     if "wavelength" in ref and "x_patch" in ref:  # a point source: the track behind it is open water
         lam, xp = float(ref["wavelength"]), float(ref["x_patch"])
         x_end = min(xs[-1] - 0.5 * lam, xp + 3.5 * lam)
-        measured, waves = wavelength(xs, wave_cut(xs, ys, mean, float(ys[0])), xp + 0.5 * lam, x_end)
-        summary.update(wavelength_theory=lam, wavelength_measured=measured, waves_measured=waves,
-                       wavelength_error=measured / lam - 1.0 if waves else math.nan,
-                       wavelength_window_x=[xp + 0.5 * lam, x_end])
+        window = (xp + 0.5 * lam, x_end)
+        summary.update(_patch_measures(xs, ys, mean, ref, window, dim))
+        if "patch" in ref:  # linear theory on the same grid, measured the same way
+            pt = ref["patch"]
+            theory = patch_elevation(xs, ys, speed=float(ref["U"]), radius=pt["b"], p0=pt["p0"], x0=pt["x0"],
+                                     y0=pt["y0"], depth=pt["depth"], rho=pt["rho0"], g=pt["g"], dim=dim)
+            theory = theory if dim == 3 else theory[:, None]
+            lin = _patch_measures(xs, ys, theory, ref, window, dim)
+            wake = (xs >= xp - 0.5 * lam) & (xs <= x_end)
+            diff = (mean - theory)[wake]
+            lin["rms_difference_over_rms"] = float(np.sqrt(np.nanmean(diff**2) / np.mean(theory[wake] ** 2)))
+            summary["linear_theory"] = lin
         if dim == 3 and "kelvin_half_angle_deg" in ref:
-            angle, xa, ya = cusp_angle(xs, ys, mean, xp, 0.0, xp + 1.0 * lam, x_end, y_min=0.25 * lam,
-                                       envelope=0.5 * lam)
-            summary.update(cusp_angle_deg=angle, cusp_angle_theory_deg=float(ref["kelvin_half_angle_deg"]))
             wedge = math.tan(math.radians(float(ref["kelvin_half_angle_deg"])))
             xl = np.array([xp, xs[-1]])
+            _, xa, ya = cusp_angle(xs, ys, mean, xp, 0.0, xp + 1.0 * lam, x_end, y_min=0.25 * lam,
+                                   envelope=0.5 * lam)
             lines = [("Kelvin wedge 19.47 deg", xl, (xl - xp) * wedge), ("fitted cusp line", xa, ya)]
+    reference_cuts = None
+    if theory is not None:
+        reference_cuts = {label: (x, theory[:, int(np.argmin(np.abs(ys - y)))]) for (label, x, _, _), y
+                          in zip(cuts, cuts_y)}
     if dim == 3:
         plot_elevation_map(xs, ys, mean, out / "elevation.png", title, lines=lines)
+        if theory is not None:
+            plot_elevation_map(xs, ys, theory, out / "elevation_linear_theory.png",
+                               f"{cfg.case}: linear theory (same grid and measures)", lines=lines[:1])
     else:
-        plot_wave_cuts(cuts, out / "elevation.png", title)
-    plot_wave_cuts(cuts, out / "wave_cuts.png", f"{cfg.case}: longitudinal wave cuts")
+        plot_wave_cuts(cuts, out / "elevation.png", title, reference=reference_cuts, reference_label="linear theory")
+    plot_wave_cuts(cuts, out / "wave_cuts.png", f"{cfg.case}: longitudinal wave cuts", reference=reference_cuts,
+                   reference_label="linear theory")
     table = read_table(run_dir / "diagnostics.csv") if (run_dir / "diagnostics.csv").is_file() else {}
     if table:
         cols = [c for c in table if c not in ("time", "dt")]

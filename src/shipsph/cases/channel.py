@@ -220,15 +220,19 @@ def _kelvin(cfg: Config, dim: int) -> Simulation:
     y_track = [0.5 * dx] if dim == 3 else [0.0]
     probes["eta_patch"] = lambda m: float(elevation(m, [x_patch], y_track, H).ravel()[0])
     reference = {"wavelength": kelvin_wavelength(U, H), "deep_wavelength": lam, "x_patch": x_patch,
-                 "z_still": H, "U": U, "kelvin_half_angle_deg": math.degrees(math.asin(1.0 / 3.0))}
+                 "z_still": H, "U": U, "kelvin_half_angle_deg": math.degrees(math.asin(1.0 / 3.0)),
+                 "patch": {"p0": patch.p0, "b": g.b, "x0": x_patch, "y0": 0.0, "depth": H, "rho0": RHO0, "g": G}}
     return Simulation(model, cfg, probes, reference=reference)
 
 
 def _kelvin_defaults(name: str, dim: int) -> Config:
     geom = KelvinGeometry()  # lambda/dx = 32 (METHOD 9.5); 3D: about 3.9e5 particles
     lam_over_u = 2 * math.pi * math.sqrt(0.1 / G)  # lambda / U at b = 0.1 m, Fr_b = 1
+    # 16 lambda/U: the train's front drifts back at U - c_g = U/2, so the last 40 % of the run
+    # (post's default window) sees a steady train over the 3.5 lambda it measures; at 8 lambda/U
+    # the front was inside that window and lengthened the measured wavelength by 2.7 % (2D, lambda/32)
     return Config(name, geom, NumericsConfig(),
-                  run=RunConfig(t_end=8 * lam_over_u, output_interval=0.25 * lam_over_u, snapshot_every=4))
+                  run=RunConfig(t_end=16 * lam_over_u, output_interval=0.25 * lam_over_u, snapshot_every=4))
 
 
 CASES = {

@@ -69,9 +69,11 @@ def plot_elevation_map(xs, ys, eta, path, title: str = "", lines=(), mirror: boo
     _save(fig, path)
 
 
-def plot_wave_cuts(cuts, path, title: str = "", reference=None, xlabel: str = "x [m]") -> None:
+def plot_wave_cuts(cuts, path, title: str = "", reference=None, xlabel: str = "x [m]",
+                   reference_label: str = "reference") -> None:
     """cuts: (label, x, eta, rms or None) longitudinal cuts, one panel each; reference:
-    label -> (x, eta) data drawn as points on the panel of the same label."""
+    label -> (x, eta) data drawn on the panel of the same label (points, or a dashed line
+    when it is as dense as the cut: a theory)."""
     fig, axes = plt.subplots(len(cuts), 1, figsize=(9, 2.6 * len(cuts) + 0.6), squeeze=False, sharex=True)
     for ax, (label, x, eta, rms) in zip(axes[:, 0], cuts):
         ax.plot(x, eta, "C0-", lw=1.2, label="shipsph")
@@ -79,7 +81,8 @@ def plot_wave_cuts(cuts, path, title: str = "", reference=None, xlabel: str = "x
             ax.fill_between(x, eta - rms, eta + rms, color="C0", alpha=0.25, lw=0, label="RMS over the window")
         if reference and label in reference:
             rx, rz = reference[label]
-            ax.plot(rx, rz, "ko", ms=3, label="reference")
+            style = dict(color="k", ls="--", lw=1.0) if len(rx) >= len(x) else dict(color="k", marker="o", ms=3, ls="")
+            ax.plot(rx, rz, label=reference_label, **style)
         ax.axhline(0.0, color="0.6", lw=0.6)
         ax.set_ylabel("eta [m]")
         ax.set_title(label, fontsize=10)
