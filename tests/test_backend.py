@@ -45,3 +45,24 @@ def test_every_parallel_kernel_is_registered_under_a_key_its_module_recreates():
     # the two compiled variants of a pass (closure constant) get distinct keys in creation order
     assert "shipsph.physics.passes._make_gradients.<locals>.gradients#1" in keys
 
+
+
+def test_a_kernel_the_child_cannot_rebuild_compiles_in_process_with_a_warning(tmp_path):
+    """A kernel defined in a script (module __main__) cannot be found by the compiling child:
+    it still runs, compiled here, and the warning says why."""
+    script = tmp_path / "probe.py"
+    script.write_text(
+        "import numpy as np\n"
+        "from shipsph.backend import cpu\n"
+        "@cpu.parallel\n"
+        "def probe(a):\n"
+        "    for i in cpu.prange(a.size):\n"
+        "        a[i] += i\n"
+        "a = np.zeros(5)\n"
+        "probe(a)\n"
+        "print(a.tolist())\n")
+    env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path / "cache"))
+    res = subprocess.run([sys.executable, str(script)], capture_output=True, text=True, env=env)
+    assert res.returncode == 0, res.stderr
+    assert res.stdout.strip() == "[0.0, 1.0, 2.0, 3.0, 4.0]"
+    assert "could not compile __main__.probe#0" in res.stderr and "The child said" in res.stderr, res.stderr

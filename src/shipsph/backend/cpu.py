@@ -97,16 +97,17 @@ class CachedKernel:
         cache = d._cache
         if getattr(cache, "_enabled", False) and hasattr(cache, "_cache_file"):
             with _compile_lock(cache._cache_path):
+                detail = ""
                 for _ in range(2):  # a second try if another process rewrote the index meanwhile
                     if _in_cache(d, sig):
                         break
-                    _compile_in_child(self, sig)
+                    detail = _compile_in_child(self, sig)
                 else:
                     if not _in_cache(d, sig):
                         warnings.warn(
                             f"shipsph: could not compile {self.key} into numba's cache in a child "
                             "process; compiling it here, so this run may differ at round-off "
-                            "from runs that load it from the cache", RuntimeWarning, stacklevel=3)
+                            f"from runs that load it from the cache. {detail}", RuntimeWarning, stacklevel=3)
         d.compile(sig)
 
 
@@ -134,11 +135,17 @@ def _compile_lock(directory: str):
             fcntl.flock(fh, fcntl.LOCK_UN)
 
 
-def _compile_in_child(kernel: CachedKernel, sig: tuple) -> None:
+def _compile_in_child(kernel: CachedKernel, sig: tuple) -> str:
+    """Run the compiling child; returns the end of its error output ('' on success)."""
     payload = pickle.dumps({"path": list(sys.path), "module": kernel.__wrapped__.__module__,
                             "key": kernel.key, "sig": sig})
     code = "from shipsph.backend.cpu import _child_compile; _child_compile()"
-    subprocess.run([sys.executable, "-c", code], input=payload, capture_output=True, check=False)
+    try:
+        res = subprocess.run([sys.executable, "-c", code], input=payload, capture_output=True, check=False)
+    except OSError as exc:  # no interpreter to start (embedded Python)
+        return f"The child could not start: {exc}"
+    tail = res.stderr.decode(errors="replace").strip().splitlines()[-3:]
+    return "" if res.returncode == 0 else "The child said: " + " | ".join(tail)
 
 
 def _child_compile() -> None:
