@@ -87,19 +87,22 @@ def _grid(model, dx: float):
     return xs, np.arange(y.min(), y.max() + 0.25 * dx, dx)
 
 
-def _patch_measures(xs, ys, mean, ref: dict, window: tuple[float, float], dim: int) -> dict:
+def _patch_measures(xs, ys, mean, ref: dict, window: tuple[float, float], dim: int) -> tuple[dict, tuple]:
     """The Kelvin-case measures of a mean elevation field: the wavelength along the track in
-    ``window`` and, in 3D, the cusp-line half-angle (METHOD 9.5)."""
+    ``window`` and, in 3D, the cusp-line half-angle (METHOD 9.5); with the fitted cusp line's
+    points (x, y) for the map (empty in 2D)."""
     lam, xp = float(ref["wavelength"]), float(ref["x_patch"])
     measured, waves = wavelength(xs, wave_cut(xs, ys, mean, float(ys[0])), *window)
     out = {"wavelength_theory": lam, "wavelength_measured": measured, "waves_measured": waves,
            "wavelength_error": measured / lam - 1.0 if waves else math.nan, "wavelength_window_x": list(window),
            "trough": float(np.nanmin(mean)), "crest_behind": float(np.nanmax(mean[xs > xp]))}
+    line = ()
     if dim == 3 and "kelvin_half_angle_deg" in ref:
-        angle, _, _ = cusp_angle(xs, ys, mean, xp, 0.0, xp + 1.0 * lam, window[1], y_min=0.25 * lam,
-                                 envelope=0.5 * lam)
+        angle, xa, ya = cusp_angle(xs, ys, mean, xp, 0.0, xp + 1.0 * lam, window[1], y_min=0.25 * lam,
+                                   envelope=0.5 * lam)
         out.update(cusp_angle_deg=angle, cusp_angle_theory_deg=float(ref["kelvin_half_angle_deg"]))
-    return out
+        line = (xa, ya)
+    return out, line
 
 
 def post(run_dir, window_start: float | None = None, cuts_y=(), slab_x: float | None = None) -> dict:
@@ -158,23 +161,22 @@ def post(run_dir, window_start: float | None = None, cuts_y=(), slab_x: float | 
         lam, xp = float(ref["wavelength"]), float(ref["x_patch"])
         x_end = min(xs[-1] - 0.5 * lam, xp + 3.5 * lam)
         window = (xp + 0.5 * lam, x_end)
-        summary.update(_patch_measures(xs, ys, mean, ref, window, dim))
+        measures, cusp_line = _patch_measures(xs, ys, mean, ref, window, dim)
+        summary.update(measures)
         if "patch" in ref:  # linear theory on the same grid, measured the same way
             pt = ref["patch"]
             theory = patch_elevation(xs, ys, speed=float(ref["U"]), radius=pt["b"], p0=pt["p0"], x0=pt["x0"],
                                      y0=pt["y0"], depth=pt["depth"], rho=pt["rho0"], g=pt["g"], dim=dim)
             theory = theory if dim == 3 else theory[:, None]
-            lin = _patch_measures(xs, ys, theory, ref, window, dim)
+            lin, _ = _patch_measures(xs, ys, theory, ref, window, dim)
             wake = (xs >= xp - 0.5 * lam) & (xs <= x_end)
             diff = (mean - theory)[wake]
             lin["rms_difference_over_rms"] = float(np.sqrt(np.nanmean(diff**2) / np.mean(theory[wake] ** 2)))
             summary["linear_theory"] = lin
-        if dim == 3 and "kelvin_half_angle_deg" in ref:
+        if cusp_line:
             wedge = math.tan(math.radians(float(ref["kelvin_half_angle_deg"])))
             xl = np.array([xp, xs[-1]])
-            _, xa, ya = cusp_angle(xs, ys, mean, xp, 0.0, xp + 1.0 * lam, x_end, y_min=0.25 * lam,
-                                   envelope=0.5 * lam)
-            lines = [("Kelvin wedge 19.47 deg", xl, (xl - xp) * wedge), ("fitted cusp line", xa, ya)]
+            lines = [("Kelvin wedge 19.47 deg", xl, (xl - xp) * wedge), ("fitted cusp line", *cusp_line)]
     reference_cuts = None
     if theory is not None:
         reference_cuts = {label: (x, theory[:, int(np.argmin(np.abs(ys - y)))]) for (label, x, _, _), y

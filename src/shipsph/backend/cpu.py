@@ -70,7 +70,6 @@ class CachedKernel:
     C-level fingerprint per argument (about 0.1 us) on top of numba's own dispatch.
     """
 
-
     def __init__(self, dispatcher, key: str):
         self.dispatcher = dispatcher
         self.key = key
