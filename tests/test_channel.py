@@ -157,3 +157,10 @@ def test_inflow_relaxation_removes_most_of_the_stationary_inflow_train():
         late[length] = float(np.mean(eta[len(eta) * 2 // 3:]))
     assert late[0.0] > 0.03, late  # the train is there to remove
     assert late[1.0] < 0.7 * late[0.0], late
+
+
+def test_a_relaxation_zone_reaching_the_patch_is_refused_with_the_key():
+    from shipsph.config import ConfigError
+
+    with pytest.raises(ConfigError, match="geometry.inflow_relaxation = 2: the relaxation zone must end upstream of the patch"):
+        build("kelvin2d", ["geometry.inflow_relaxation=2", "geometry.upstream=2"])

@@ -60,6 +60,15 @@ def whole(length: float, dx: float) -> float:
     return dx * max(1, round(length / dx))
 
 
+def relaxation_length(length: float, upstream: float, unit: float, unit_name: str, ahead_of: str) -> float:
+    """``geometry.inflow_relaxation`` [m] from its value in ``unit`` [m]; the zone must end
+    upstream of ``ahead_of`` (the patch, the bow), which lies ``upstream`` units from the inflow."""
+    if length > 0.0 and length >= upstream:
+        raise ConfigError(f"geometry.inflow_relaxation = {length:g}: the relaxation zone must end upstream "
+                          f"of the {ahead_of} (geometry.upstream = {upstream:g} {unit_name}).")
+    return length * unit
+
+
 def stream_model(cfg: Config, ch: Channel, body=None):
     """The model of a channel with its inflow/outflow buffers (``model.openings`` set);
     ``body``: a closed hull mesh in the fluid region (walls of body 1, the water filled around it)."""
@@ -207,11 +216,9 @@ def _kelvin(cfg: Config, dim: int) -> Simulation:
     dx = lam / g.lambda_over_dx
     H = g.depth * lam
     x_patch = g.upstream * lam
-    if g.inflow_relaxation > g.upstream:
-        raise ConfigError(f"geometry.inflow_relaxation = {g.inflow_relaxation:g}: the relaxation zone must end "
-                          f"upstream of the patch (geometry.upstream = {g.upstream:g} wavelengths).")
     ch = Channel(dim, dx, H, whole((g.upstream + g.downstream) * lam, dx), 0.0, g.half_width * lam, 2.0 * H,
-                 dim == 3, U, g.ramp_time * lam / U, relaxation=g.inflow_relaxation * lam)
+                 dim == 3, U, g.ramp_time * lam / U,
+                 relaxation=relaxation_length(g.inflow_relaxation, g.upstream, lam, "wavelengths", "patch"))
     model = stream_model(cfg, ch)
     patch = PressurePatch(g.p0 * RHO0 * G * g.b, g.b, x_patch, 0.0, H - 4 * dx, H - 2 * dx, RHO0, dim,
                           ramp_time=ch.ramp_time)

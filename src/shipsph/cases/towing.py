@@ -16,10 +16,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from shipsph.cases.channel import Channel, stream_model, stream_probes, whole
+from shipsph.cases.channel import Channel, relaxation_length, stream_model, stream_probes, whole
 from shipsph.cases.common import G, RHO0
 from shipsph.cases.hulls import HullShape, hull_probes, placed_hull, scaled_hull
-from shipsph.config import Config, ConfigError, NumericsConfig, RunConfig, StartupConfig, spec
+from shipsph.config import Config, NumericsConfig, RunConfig, StartupConfig, spec
 from shipsph.geometry import particulars
 from shipsph.simulation import Simulation
 
@@ -48,11 +48,8 @@ def build_towing(cfg: Config) -> Simulation:
     half = whole(g.half_width * L, dx)
     hull = placed_hull(mesh, name, T, H, x_centre, [0.0, -half, 0.0], [length, half, np.inf], dx)
     wall_height = max(float(hull.bounds[1][2]), H + 0.25 * L)
-    if g.inflow_relaxation >= g.upstream:
-        raise ConfigError(f"geometry.inflow_relaxation = {g.inflow_relaxation:g}: the relaxation zone must end "
-                          f"upstream of the bow (geometry.upstream = {g.upstream:g} L).")
     ch = Channel(3, dx, H, length, 0.0, half, wall_height, True, U, g.ramp_time * L / U,
-                 relaxation=g.inflow_relaxation * L)
+                 relaxation=relaxation_length(g.inflow_relaxation, g.upstream, L, "L", "bow"))
     model = stream_model(cfg, ch, body=hull)
     p = particulars(hull, T, baseline=H - T)
     wetted = 0.5 * p.wetted_surface  # the simulated half
