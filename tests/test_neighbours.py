@@ -74,3 +74,44 @@ def test_verlet_list_equals_brute_force(dim):
         got = nl.index[nl.start[a]:nl.end[a]].tolist()
         assert got == sorted(got)  # the sorted (cell, id) order is kept
         assert got == want[a]
+
+
+def test_pruning_at_the_measured_displacement_finds_every_pair():
+    """After the particles moved by up to d since the cell list was built, strips pruned at
+    R + d (what the model passes each RK stage) see every pair within R: B equals the
+    brute-force sum. Pruned at R alone (d = 0) pairs go missing, so the test has teeth."""
+    from shipsph.physics import SchemeParams, compute_gradients, pack_params
+
+    k = make_kernel("gaussian", 1.33 * DX, 3)
+    skin = 0.2
+    rng = np.random.default_rng(11)
+    g = (np.arange(10) + 0.5) * DX
+    lat = np.stack([a.ravel() for a in np.meshgrid(g, g, g, indexing="ij")])
+    lat += rng.uniform(-0.2, 0.2, lat.shape) * DX
+    n = lat.shape[1]
+    grid = CellGrid.covering([0, 0, 0], [1, 1, 1], k.radius * (1 + skin), 3, reach=2)
+    perm, cells = build_cell_list(grid, lat, np.arange(n, dtype=np.int64))
+    d = 0.5 * skin * k.radius
+    step = rng.normal(size=(3, n))
+    step *= d * rng.uniform(0.5, 1.0, n) / np.linalg.norm(step, axis=0)
+    data = np.zeros((7, n))
+    data[0:3] = lat[:, perm] + step
+    data[6] = 1000.0
+    vol = np.full(n, DX**3)
+    prm = pack_params(SchemeParams(k, 1000.0, 10.0))
+    moved = float(np.linalg.norm(step, axis=0).max())
+
+    def bmat(moved_by):
+        out = np.zeros((6, n))
+        compute_gradients(data, vol, cells, prm, np.zeros((3, n)), np.zeros(n), bmat=out, moved=moved_by)
+        return out
+
+    r = data[0:3, None, :] - data[0:3, :, None]  # r[:, i, j] = r_j - r_i
+    r2 = np.einsum("kij,kij->ij", r, r)
+    f = np.where((r2 < k.radius**2) & (r2 > 0), k.f(np.sqrt(r2)), 0.0) * DX**3
+    want = np.stack([np.einsum("ij,ij->i", f, r[a] * r[b]) for a, b in ((0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2))])
+    np.testing.assert_allclose(bmat(moved), want, rtol=1e-12, atol=1e-14)
+    np.testing.assert_allclose(bmat(None), want, rtol=1e-12, atol=1e-14)
+    assert np.abs(bmat(0.0) - want).max() > 1e-6  # pruned at R alone, moved pairs are lost (5e-4 here)
+    with pytest.raises(ValueError, match="skin bound"):
+        grid.scan_frame(k.radius, 1.01 * d)

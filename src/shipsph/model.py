@@ -114,6 +114,9 @@ class Model:
         # ignore the wall elements behind it; with options.block_pairs the sums drop the pairs through it
         self.profile = None
         self._skin_limit2 = (0.5 * options.skin * self.kernel.radius) ** 2
+        # the largest displacement of any particle (all ranks) since the cell list was built:
+        # the passes prune their strips at R + moved instead of the skin bound
+        self.moved = 0.0
         self.comm = SerialComm()
         self.domain: DistributedParticles | None = None
         self.balance_threshold = 0.1
@@ -229,7 +232,7 @@ class Model:
         tg, gh, src = self.targets, self.ghosts, self.ghost_src
         ob = self.openings
         pr = self.profile if self.options.block_pairs else None
-        compute_gradients(data, vol, self.cells, prm, self.grad, lmin, targets=tg, profile=pr)
+        compute_gradients(data, vol, self.cells, prm, self.grad, lmin, targets=tg, profile=pr, moved=self.moved)
         if ob is not None:
             ob.set_gradient(self.grad, self.inflow, g[2])
             ob.set_gradient(self.grad, self.outflow, g[2])
@@ -241,7 +244,7 @@ class Model:
             MirrorPlane.mirror_columns(self.grad, gh, src, flip_rows=(1,))
         drho, gamma = self.drho[:n], self.gamma[:n]
         compute_fluid_rates(data, vol, p, self.grad, self.cells, prm, drho, self.gradp, self.visc, targets=tg,
-                            profile=pr)
+                            profile=pr, moved=self.moved)
         add_wall_terms(data, p, self.cells, prm, self.walls, self.gamma_table, self.wall_options,
                        drho, self.gradp, gamma, targets=tg, profile=pr)
         if gh.size:
@@ -260,9 +263,15 @@ class Model:
         self.timing["rates"] += time.perf_counter() - t_rates
 
     def accept_stage(self, state: np.ndarray, start: np.ndarray) -> bool:
+        """True while no particle moved further than the skin allows since the cell list was
+        built; records that largest displacement (``moved``, the same on every rank)."""
         d = state[0:3] - start[0:3]
-        ok = bool(np.max(np.einsum("kn,kn->n", d, d), initial=0.0) <= self._skin_limit2)
-        return bool(self.comm.allreduce(int(ok), "min")) if self.domain is not None else ok
+        d2 = float(np.max(np.einsum("kn,kn->n", d, d), initial=0.0))
+        if self.domain is not None:
+            d2 = float(self.comm.allreduce(d2, "max"))
+        ok = d2 <= self._skin_limit2
+        self.moved = math.sqrt(d2) if ok else 0.0
+        return ok
 
     # -- one step ----------------------------------------------------------------------
     def prepare(self) -> None:
@@ -281,6 +290,7 @@ class Model:
         if st.data.shape[1] != self._cap:
             self._alloc(st.data.shape[1])
         perm, self.cells = build_cell_list(self.grid, st.positions, st.ids)
+        self.moved = 0.0
         st.permute(perm)
         if self.mirror is not None:
             self.ghosts, self.ghost_src = MirrorPlane.sources(st)

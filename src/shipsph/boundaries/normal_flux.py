@@ -173,7 +173,9 @@ def add_wall_terms(data, p, cells, prm, walls, table: GammaTable, opts: WallOpti
                    targets=None, profile=None):
     """Add the wall parts of continuity and grad p for ``targets`` (default: the first
     ``n``); write their gamma (ones when R1 is off). ``profile``: a CentrePlaneProfile
-    hiding the elements behind a half hull's centre plane from the particles in front."""
+    hiding the elements behind a half hull's centre plane from the particles in front.
+    The strips are pruned at exactly R from the particle: the elements never leave the
+    cell boxes they were sorted into (``WallElements.sort_into``)."""
     n = data.shape[1] if n is None else n
     targets = np.arange(n, dtype=np.int64) if targets is None else targets
     if walls.n == 0:
@@ -182,7 +184,7 @@ def add_wall_terms(data, p, cells, prm, walls, table: GammaTable, opts: WallOpti
     vis = np.inf if opts.visibility is None else float(opts.visibility)
     pr = _NO_PROFILE if profile is None else profile
     _wall_terms(
-        targets, data, p, cells.cell, cells.grid.shape_array, cells.grid.scan_frame(math.sqrt(prm[R2])), prm, walls.pos, walls.normal, walls.vel,
+        targets, data, p, cells.cell, cells.grid.shape_array, cells.grid.scan_frame(math.sqrt(prm[R2]), 0.0), prm, walls.pos, walls.normal, walls.vel,
         walls.area, walls.corners, walls.size, walls.quad, walls.cells.start, table.mass, table.inv_ds,
         table.omega, bool(opts.gamma), vis, float(opts.gamma_min), drho, gradp, gamma, pr.mask, pr.frame,
     )

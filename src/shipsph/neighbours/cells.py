@@ -65,17 +65,24 @@ class CellGrid:
         """(nx, ny, nz, reach) as int64, the form compiled loops receive."""
         return np.asarray((*self.shape, self.reach), dtype=np.int64)
 
-    def scan_frame(self, radius: float) -> np.ndarray:
+    def scan_frame(self, radius: float, moved: float | None = None) -> np.ndarray:
         """(origin x, y, z, cell, r_p^2) for ``pruned_strip``, serving pairs within ``radius``.
 
-        The cell list is built once per step and particles then move up to
-        (search_radius - radius) / 2 each (the model's skin check). A pair within
-        ``radius`` now has its partner within radius + that displacement of the particle's
-        *current* position, measured to the partner's cell box at build time: the pruning
-        radius is r_p = (radius + search_radius) / 2 (1.1 R with a 20 % skin)."""
+        The pruning measures from a particle's *current* position to its partners' cell
+        boxes at build time; a partner that has since moved by up to ``moved`` is then still
+        found with r_p = radius + moved. ``moved`` is the largest displacement of any point
+        since the cell list was built (0 for the points it was built from, for example the
+        static wall elements); None takes the most the model's skin check allows,
+        (search_radius - radius) / 2, i.e. r_p = 1.1 R with a 20 % skin. The model passes the
+        measured value: ~20 % fewer candidates than the bound (benchmarks/README.md)."""
         if radius > self.search_radius * (1 + 1e-12):
             raise ValueError(f"radius {radius} exceeds the grid's search radius {self.search_radius}")
-        rp = 0.5 * (radius + self.search_radius)
+        bound = 0.5 * (self.search_radius - radius)
+        if moved is None:
+            moved = bound
+        elif not 0.0 <= moved <= bound * (1 + 1e-12) + 1e-15 * self.cell:
+            raise ValueError(f"displacement {moved} since the cell list was built exceeds the skin bound {bound}")
+        rp = radius + moved + 1e-9 * self.cell  # the margin covers round-off in the cell boxes
         return np.array([*self.origin, self.cell, rp * rp], dtype=np.float64)
 
     def cell_coords(self, pos: np.ndarray) -> np.ndarray:

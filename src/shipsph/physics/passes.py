@@ -179,9 +179,10 @@ def _variants(data, targets, profile):
     return [(False, plain, _NO_PROFILE), (True, near, profile)]
 
 
-def scan_frame(cells, prm) -> np.ndarray:
-    """The pruning frame of the fluid passes: pairs within the kernel support R."""
-    return cells.grid.scan_frame(float(np.sqrt(prm[R2])))
+def scan_frame(cells, prm, moved: float | None = None) -> np.ndarray:
+    """The pruning frame of the fluid passes: pairs within the kernel support R, with the
+    particles ``moved`` at most this far since the cell list was built (None: the skin bound)."""
+    return cells.grid.scan_frame(float(np.sqrt(prm[R2])), moved)
 
 
 
@@ -192,28 +193,31 @@ def target_indices(n: int, targets=None) -> np.ndarray:
     return np.arange(n, dtype=np.int64) if targets is None else targets
 
 
-def compute_gradients(data, vol, cells, prm, grad, lmin, n=None, bmat=None, targets=None, profile=None) -> None:
+def compute_gradients(data, vol, cells, prm, grad, lmin, n=None, bmat=None, targets=None, profile=None,
+                      moved=None) -> None:
     """Pass 1 for ``targets`` (default: the first ``n`` particles, all by default).
 
     data: (>=7, N) block (x, y, z, u, v, w, rho); vol: (N,) volumes m/rho [m^d];
     cells: CellList of the sorted particles; grad (3, N) and lmin (N,) are written, and
     the raw matrix B (6, N) into ``bmat`` when given. ``profile``: a CentrePlaneProfile
     whose crossing pairs are dropped (the blocking variant), None for the plain loop.
+    ``moved``: the largest displacement of any particle since ``cells`` was built (the
+    model measures it each stage; None assumes the skin bound, always safe).
     """
     n = data.shape[1] if n is None else n
     bmat = _NO_MATRIX if bmat is None else bmat
-    frame = scan_frame(cells, prm)
+    frame = scan_frame(cells, prm, moved)
     for blocking, tg, pr in _variants(data, target_indices(n, targets), profile):
         _GRADIENTS[blocking](tg, data, vol, cells.cell, cells.start, cells.grid.shape_array, frame, prm, grad, lmin,
                              bmat, pr.mask, pr.frame)
 
 
 def compute_fluid_rates(data, vol, p, grad, cells, prm, drho, gradp, visc, n=None, targets=None,
-                        profile=None) -> None:
+                        profile=None, moved=None) -> None:
     """Pass 2 (particle-particle terms) for ``targets`` (default: the first ``n``); ``profile``
-    as in ``compute_gradients``."""
+    and ``moved`` as in ``compute_gradients``."""
     n = data.shape[1] if n is None else n
-    frame = scan_frame(cells, prm)
+    frame = scan_frame(cells, prm, moved)
     for blocking, tg, pr in _variants(data, target_indices(n, targets), profile):
         _FLUID_RATES[blocking](tg, data, vol, p, grad, cells.cell, cells.start, cells.grid.shape_array, frame, prm,
                                drho, gradp, visc, pr.mask, pr.frame)
