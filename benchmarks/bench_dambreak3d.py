@@ -2,7 +2,11 @@
 
 Reports, for 1 and 2 threads:
   particle-evaluations per second  (one evaluation = both passes + wall terms of one RK stage
-                                    for one particle; a step is 4 evaluations per particle)
+                                    for one particle; a step is 4 evaluations per particle),
+                                    from whole steps; and the issue's own measure, both fluid
+                                    passes only (``..._both_passes``), from the components
+  time per component               (timed as the model runs its first RK stage: the cell list
+                                    just built, strips pruned at R)
   pairs per second                 (fluid pairs within R visited by the two passes)
   time shares                      (neighbour search / pass 1 / pass 2 / walls / rest)
   CPU-time speed-up 1 -> 2 threads (process CPU seconds per step; wall time is noisy on shared machines)
@@ -67,21 +71,24 @@ def main() -> None:
         set_threads(threads)
         parts = {
             "neighbour_search": lambda: m.prepare(),
-            "pass1_gradients": lambda: compute_gradients(st, vol, m.cells, prm, m.grad[:, :n], m.lmin[:n]),
+            "pass1_gradients": lambda: compute_gradients(st, vol, m.cells, prm, m.grad[:, :n], m.lmin[:n],
+                                                         moved=0.0),
             "pass2_fluid": lambda: compute_fluid_rates(st, vol, p, m.grad[:, :n], m.cells, prm, m.drho[:n],
-                                                       m.gradp[:, :n], m.visc[:, :n]),
+                                                       m.gradp[:, :n], m.visc[:, :n], moved=0.0),
             "walls": lambda: add_wall_terms(st, p, m.cells, prm, m.walls, m.gamma_table, m.wall_options,
                                             m.drho[:n], m.gradp[:, :n], m.gamma[:n]),
         }
         timing = {k: timed(f, 2) for k, f in parts.items()}
         step_wall, step_cpu = timed(lambda: m.step(), args.steps)
-        per_stage = timing["pass1_gradients"][0] + timing["pass2_fluid"][0] + timing["walls"][0]
+        both = timing["pass1_gradients"][0] + timing["pass2_fluid"][0]
+        per_stage = both + timing["walls"][0]
         results["threads"][threads] = {
             "step_wall_s": step_wall,
             "step_cpu_s": step_cpu,
             "particle_evaluations_per_s": 4 * n / step_wall,
-            "particle_evaluations_per_s_passes_only": n / per_stage,
-            "pairs_per_s": pairs_per_eval / (timing["pass1_gradients"][0] + timing["pass2_fluid"][0]),
+            "particle_evaluations_per_s_passes_and_walls": n / per_stage,
+            "particle_evaluations_per_s_both_passes": n / both,
+            "pairs_per_s": pairs_per_eval / both,
             "share_of_step": {k: (v[0] * (1 if k == "neighbour_search" else 4)) / step_wall for k, v in timing.items()},
             "component_wall_s": {k: v[0] for k, v in timing.items()},
         }

@@ -66,3 +66,26 @@ def test_a_kernel_the_child_cannot_rebuild_compiles_in_process_with_a_warning(tm
     assert res.returncode == 0, res.stderr
     assert res.stdout.strip() == "[0.0, 1.0, 2.0, 3.0, 4.0]"
     assert "could not compile __main__.probe#0" in res.stderr and "The child said" in res.stderr, res.stderr
+
+
+def test_the_cache_key_carries_the_package_source(monkeypatch):
+    """numba keys a cached kernel by its own bytecode only; shipsph adds a hash of the whole
+    package, so editing an inlined helper in another module (a kernel, the scan window) makes
+    every kernel recompile instead of loading stale code."""
+    import numpy as np
+
+    from shipsph.neighbours import count as count_module
+
+    pos = np.zeros((3, 2))
+    from shipsph.neighbours import CellGrid, build_cell_list
+
+    grid = CellGrid.covering([0, 0, 0], [1, 1, 1], 0.5, 3)
+    _, cells = build_cell_list(grid, pos, np.arange(2, dtype=np.int64))
+    count_module.count_neighbours(pos, cells, 0.5)  # compiled or loaded: now in the cache
+    d = count_module._count.dispatcher
+    sig = d.signatures[0]
+    assert isinstance(d._cache, cpu.SourceAwareCache)
+    assert cpu._in_cache(d, sig)
+    assert d._cache._index_key(sig, d.targetctx.codegen())[2][-1] == cpu.source_hash()
+    monkeypatch.setattr(cpu, "source_hash", lambda: "an edited package")
+    assert not cpu._in_cache(d, sig)

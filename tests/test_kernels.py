@@ -67,3 +67,19 @@ def test_compiled_kernel_matches_host():
         evaluate(k.kid, r * r, k.inv_h2, k.c, w, f)
         np.testing.assert_allclose(w, k.w(r), rtol=1e-13, atol=1e-14 * k.c)
         np.testing.assert_allclose(f, k.f(r), rtol=1e-13, atol=1e-14 * k.c)
+
+
+def test_exp_neg_polynomial_matches_exp_over_the_support():
+    """The vectorisable exp(-x) of the Gaussian pair loops, against math.exp on [0, 9]:
+    relative error below 5e-14 (the rounding of its five squarings)."""
+    import math
+
+    from numba import njit
+
+    from shipsph.kernels.gaussian import exp_neg
+
+    f = njit(lambda xs: np.array([exp_neg(x) for x in xs]))
+    x = np.linspace(0.0, 9.0, 90001)
+    want = np.array([math.exp(-v) for v in x])
+    assert np.max(np.abs(f(x) / want - 1.0)) < 5e-14
+    assert f(np.array([12.0]))[0] == f(np.array([9.0]))[0]  # clipped beyond the support

@@ -20,6 +20,8 @@ cache is compiled by a child process, under a file lock, and then loaded (``Cach
 
 from __future__ import annotations
 
+import functools
+import hashlib
 import importlib
 import os
 import pickle
@@ -31,6 +33,7 @@ from contextlib import contextmanager
 import numba
 from numba import njit, prange
 from numba._dispatcher import compute_fingerprint
+from numba.core.caching import FunctionCache
 
 FASTMATH = {"reassoc", "contract", "arcp", "nsz"}
 
@@ -40,19 +43,54 @@ __all__ = ["device", "serial", "parallel", "prange", "set_threads", "get_threads
 _REGISTRY: dict[str, "CachedKernel"] = {}
 
 
+@functools.lru_cache(maxsize=1)
+def source_hash() -> str:
+    """SHA-256 of every Python source file of the package (path and contents)."""
+    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    h = hashlib.sha256()
+    for top, dirs, files in os.walk(root):
+        dirs[:] = sorted(d for d in dirs if d != "__pycache__")
+        for name in sorted(f for f in files if f.endswith(".py")):
+            path = os.path.join(top, name)
+            h.update(os.path.relpath(path, root).encode())
+            with open(path, "rb") as fh:
+                h.update(fh.read())
+    return h.hexdigest()
+
+
+class SourceAwareCache(FunctionCache):
+    """numba's on-disk cache, keyed also by the package's source (``source_hash``).
+
+    numba keys a cached function by its own bytecode and its file's time stamp only, so a
+    kernel whose inlined helper lives in another module (the kernels, the scan window,
+    ``physics.params`` constants) would load stale machine code after that module changed.
+    With the package hash in the key every kernel is recompiled after any source change:
+    slower after an edit, never wrong."""
+
+    def _index_key(self, sig, codegen):
+        key = super()._index_key(sig, codegen)
+        return key[:2] + (tuple(key[2]) + (source_hash(),),)
+
+
+def _source_aware(dispatcher):
+    if hasattr(dispatcher, "_cache"):  # not under NUMBA_DISABLE_JIT
+        dispatcher._cache = SourceAwareCache(dispatcher.py_func)
+    return dispatcher
+
+
 def device(fn):
     """Compile a scalar helper called from other compiled functions (always inlined by LLVM)."""
-    return njit(cache=True, fastmath=FASTMATH, inline="always")(fn)
+    return _source_aware(njit(cache=True, fastmath=FASTMATH, inline="always")(fn))
 
 
 def serial(fn):
     """Compile a serial loop."""
-    return njit(cache=True, fastmath=FASTMATH)(fn)
+    return _source_aware(njit(cache=True, fastmath=FASTMATH)(fn))
 
 
 def parallel(fn):
     """Compile a threaded gather loop (``prange`` over particles); it runs cached code only."""
-    dispatcher = njit(cache=True, parallel=True, fastmath=FASTMATH)(fn)
+    dispatcher = _source_aware(njit(cache=True, parallel=True, fastmath=FASTMATH)(fn))
     if not hasattr(dispatcher, "overloads"):  # NUMBA_DISABLE_JIT: plain Python
         return dispatcher
     name = f"{fn.__module__}.{fn.__qualname__}"
