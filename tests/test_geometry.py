@@ -148,20 +148,24 @@ def test_distance_to_mesh_is_exact_on_a_box():
     assert np.isinf(d[3])
 
 
-def test_fill_around_a_wigley_hull_leaves_its_inside_and_a_clearance_empty():
+def test_fill_around_a_wigley_hull_holds_the_water_the_hull_does_not_displace():
     L, B, T = 1.0, 0.1, 0.0625
     dx = T / 5
     hull = place_hull(wigley_hull(L, B, T, 0.04, nx=60, nz=16), T, waterline_z=2 * T, x_centre=0.75 * L)
+    n_full = np.prod(np.floor(np.array([1.5 * L, 0.25 * L, 2 * T]) / dx + 1e-9))
+    volume, wetted = 0.5 * wigley_volume(L, B, T), 0.5 * wigley_wetted_surface(L, B, T)
     pts = fill_box_around([0.0, 0.0, 0.0], [1.5 * L, 0.25 * L, 3 * T], dx, 2 * T, (hull,))
     assert pts[:, 2].max() < 2 * T and pts[:, 1].min() == pytest.approx(0.5 * dx)
     assert not np.any(winding_number(pts, hull) > 0.5)
-    d = distance_to_mesh(pts, hull, dx)
-    assert np.nanmin(d) >= 0.5 * dx
-    # the lattice hole is the half hull (the box holds y > 0) plus the dx/2 clearance layer
-    n_full = np.prod(np.floor(np.array([1.5 * L, 0.25 * L, 2 * T]) / dx + 1e-9))
+    # the default keeps every point outside: the lattice hole is the half hull's volume (the box
+    # holds y > 0) to within a layer 0.05 dx thick over its wetted surface (measured 0.04 dx)
     hole = (n_full - len(pts)) * dx**3
-    expected = 0.5 * wigley_volume(L, B, T) + 0.5 * wigley_wetted_surface(L, B, T) * 0.5 * dx
-    assert hole == pytest.approx(expected, rel=0.05)
+    assert abs(hole - volume) < 0.05 * wetted * dx
+    # a clearance of dx/2 empties a layer dx/2 thick as well: 35 % more water missing than displaced
+    pts = fill_box_around([0.0, 0.0, 0.0], [1.5 * L, 0.25 * L, 3 * T], dx, 2 * T, (hull,), clearance=0.5)
+    assert np.nanmin(distance_to_mesh(pts, hull, dx)) >= 0.5 * dx
+    hole = (n_full - len(pts)) * dx**3
+    assert hole == pytest.approx(volume + wetted * 0.5 * dx, rel=0.05)
 
 
 def test_transformations():

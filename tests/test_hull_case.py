@@ -59,11 +59,24 @@ def test_bad_hull_inputs_are_refused(tmp_path):
         cases.build("hullstatic", FAST + ["geometry.beam=0.5"])
 
 
+def test_wigley_vertical_force_stays_its_buoyancy_while_the_water_settles():
+    """The issue's 2 % on F_z, over 5 sqrt(H/g) of the run at T/dx = 4 (measured 0.999-1.016,
+    levelling off at 1.016 by 15 sqrt(H/g)).
+    With the lattice hole dx/2 wider than the hull (the fill's former clearance) F_z rose to
+    1.054 by t = 0.34 s: the water next to the hull sank and its pressure rose."""
+    import math
+
+    sim = cases.build("hullstatic", FAST + [f"run.t_end={5 * math.sqrt(0.125 / 9.81)}"])
+    res = sim.run(None)
+    assert np.abs(res.column("fz_over_buoyancy") - 1).max() < 0.02
+    assert np.all(res.column("inside_hull") == 0)
+
+
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="measured (validation/README.md, T/dx = 4, 15 sqrt(H/g)): max|u| 0.028-0.044 "
-                   "sqrt(gH) after 3 sqrt(H/g), p error max 7-8 %, Fz 1.00-1.07 rho g V, no particle in the hull; "
-                   "the fastest water is at the tank's bottom/side edge (H/dx = 8 there), not at the hull, "
-                   "and blocking the pairs through the keel (R3) made it worse")
+@pytest.mark.xfail(strict=True, reason="measured (validation/README.md, T/dx = 4, 15 sqrt(H/g)): max|u| 0.0095-0.0143 "
+                   "sqrt(gH) after 3 sqrt(H/g) (0.028-0.044 before the fill kept the water next to the hull), "
+                   "p error RMS 1.3 %, max 4.1 %, Fz 1.009-1.016 rho g V, no particle in the hull; at the case's "
+                   "default T/dx = 6 all but max|u| (0.007-0.014) are met")
 def test_wigley_in_still_water_stays_at_rest():
     import math
 

@@ -23,10 +23,19 @@ def lattice_rows(lo, dx: float, points: np.ndarray):
 
 
 def fill_box_around(lo, hi, dx: float, z_fs: float, solids: tuple[TriangleMesh, ...] = (),
-                    clearance: float = 0.5) -> np.ndarray:
+                    clearance: float = 0.0) -> np.ndarray:
     """Lattice points (n, 3) of spacing dx in [lo, hi] below z_fs (the first layer dx/2 from
     each face of the box), outside every closed ``solid`` and at least ``clearance`` dx
-    from its surface."""
+    from its surface.
+
+    Each point stands for a cube dx^3 of water, and on a surface at any angle to the lattice
+    the points beyond a distance c fill, on average, exactly the region beyond c: so the
+    default c = 0 (every point outside the body) puts the right amount of water around it,
+    and the packing and the wall clamp then move the few points that lie very close. A
+    clearance of dx/2 (as on a flat face that meets the lattice half-way) leaves a layer
+    dx/2 thick empty all over a curved hull: 30-44 % more water missing than the hull
+    displaces for a Wigley at T/dx = 4-6, a 3 % Shepard deficit next to it, and a still
+    water that sinks along the hull (validation/README.md, "Fixed Wigley hull")."""
     top = min(z_fs, hi[2])
     if top - lo[2] < 0.5 * dx:
         raise GeometryError(f"the still-water level z = {z_fs:g} m leaves no water above the bottom z = {lo[2]:g} m.")
