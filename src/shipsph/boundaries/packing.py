@@ -66,8 +66,15 @@ def consistency_vectors(pos: np.ndarray, vol: float, scheme, walls, grid, z_fs: 
 
 def pack_particles(pos: np.ndarray, dx: float, scheme, walls, grid, z_fs: float, symmetry: bool = False,
                    iterations: int = 100, beta: float = 0.5, visibility: float | None = None,
-                   movable=None, profile=None, block_pairs: bool = False) -> tuple[np.ndarray, list[float]]:
+                   movable=None, profile=None, block_pairs: bool = False,
+                   standoff: float = 0.4) -> tuple[np.ndarray, list[float]]:
     """Relax ``pos`` (n, 3); returns the new positions and the history of max |E| dx.
+
+    standoff: the packing keeps particles at least this many dx from the walls (its own clamp).
+    At the run's clamp distance (0.25 dx) the E descent left 3 % of the particles next to a
+    Wigley pressed against that limit, and the run's clamp then caught ~12 of them every step
+    (49 382 events at T/dx = 6); at 0.4 dx, nearer the natural standoff of 0.42-0.46 dx
+    (METHOD 2.3), the same run has 335, with the same forces and pressures.
 
     movable: optional mask of the particles allowed to move (default: all); profile: a
     half hull's CentrePlaneProfile: the clamp ignores the elements behind it, and with
@@ -93,7 +100,7 @@ def pack_particles(pos: np.ndarray, dx: float, scheme, walls, grid, z_fs: float,
         if walls.n:
             data = np.zeros((8, p.shape[1]))
             data[0:3] = p
-            clamp_to_walls(data, grid.cell_ids(p), grid, walls, 0.25 * dx, 0.5 * dx, profile=profile)
+            clamp_to_walls(data, grid.cell_ids(p), grid, walls, standoff * dx, 0.5 * dx, profile=profile)
             p = np.ascontiguousarray(data[0:3])
         if symmetry:  # last: the wall clamp near a thin stem may push across the plane
             np.maximum(np.abs(p[1]), 0.25 * dx, out=p[1])
