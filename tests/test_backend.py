@@ -46,7 +46,6 @@ def test_every_parallel_kernel_is_registered_under_a_key_its_module_recreates():
     assert "shipsph.physics.passes._make_gradients.<locals>.gradients#1" in keys
 
 
-
 def test_a_kernel_the_child_cannot_rebuild_compiles_in_process_with_a_warning(tmp_path):
     """A kernel defined in a script (module __main__) cannot be found by the compiling child:
     it still runs, compiled here, and the warning says why."""
@@ -74,11 +73,10 @@ def test_the_cache_key_carries_the_package_source(monkeypatch):
     every kernel recompile instead of loading stale code."""
     import numpy as np
 
+    from shipsph.neighbours import CellGrid, build_cell_list
     from shipsph.neighbours import count as count_module
 
     pos = np.zeros((3, 2))
-    from shipsph.neighbours import CellGrid, build_cell_list
-
     grid = CellGrid.covering([0, 0, 0], [1, 1, 1], 0.5, 3)
     _, cells = build_cell_list(grid, pos, np.arange(2, dtype=np.int64))
     count_module.count_neighbours(pos, cells, 0.5)  # compiled or loaded: now in the cache
