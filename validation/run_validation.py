@@ -1,6 +1,6 @@
 """Validation runs of the delta-SPH core against analytic solutions and experiments.
 
-    python validation/run_validation.py NAME [--out validation/results]
+    python validation/run_validation.py NAME [--out validation/results] [--set KEY=VALUE ...]
 
 NAME: hydrostatic2d-20, hydrostatic2d-40, hydrostatic2d-20-seed (gamma off), hydrostatic3d-15,
 hydrostatic3d-15-seed, hydrostatic{2d-20,2d-40,3d-15,3d-20}-{packed,jittered}, dambreak2d-20, dambreak2d-40, standingwave2d-40, standingwave2d-80,
@@ -69,8 +69,9 @@ RUNS = {
 LOBOVSKY_SENSORS = {"p_z3mm": 0.003, "p_z30mm": 0.030, "p_z80mm": 0.080}
 
 
-def run(name: str, out: Path) -> dict:
+def run(name: str, out: Path, extra: list[str] | None = None) -> dict:
     case, overrides = RUNS[name]
+    overrides = overrides + list(extra or [])
     sim = cases.build(case, overrides + ["run.progress=false"])
     m = sim.model
     if name.startswith("lobovsky"):
@@ -118,11 +119,13 @@ def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("names", nargs="+", choices=sorted(RUNS))
     ap.add_argument("--out", default=str(HERE / "results"))
+    ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                    help="override a case key for every run (e.g. numerics.precision=double)")
     args = ap.parse_args()
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     for name in args.names:
-        r = run(name, out)
+        r = run(name, out, args.set)
         summary = {k: v for k, v in r["metrics"].items() if not isinstance(v, list)}
         print(json.dumps({"name": name, "cost": r["cost"], "metrics": summary}, indent=1), flush=True)
 

@@ -52,6 +52,7 @@ from shipsph.physics import (
     ramp,
     time_step,
 )
+from shipsph.physics.mixed import N_ROWS, pack_gradient, pack_mixed
 
 
 @dataclass(frozen=True)
@@ -75,6 +76,7 @@ class ModelOptions:
     max_retries: int = 6
     symmetry_plane: bool = False  # mirror ghosts about y = 0 (half domain, METHOD 2.7)
     block_pairs: bool = False  # drop the pairs through the hull's centre-plane profile from the sums (R3)
+    precision: str = "double"  # "mixed": the fluid passes' pair geometry in float32 (physics.mixed)
 
 
 @dataclass
@@ -194,6 +196,7 @@ class Model:
         self.gradp = np.zeros((3, cap))
         self.visc = np.zeros((3, cap))
         self.gamma = np.ones(cap)
+        self.d32 = np.zeros((N_ROWS, cap if self.options.precision == "mixed" else 0), dtype=np.float32)
 
     @property
     def state(self) -> np.ndarray:
@@ -232,7 +235,13 @@ class Model:
         tg, gh, src = self.targets, self.ghosts, self.ghost_src
         ob = self.openings
         pr = self.profile if self.options.block_pairs else None
-        compute_gradients(data, vol, self.cells, prm, self.grad, lmin, targets=tg, profile=pr, moved=self.moved)
+        mixed = self.d32 if self.d32.shape[1] else None
+        if mixed is not None:
+            pack_mixed(data, vol, p, self.cells, prm, mixed, n)
+        clock = time.perf_counter()
+        compute_gradients(data, vol, self.cells, prm, self.grad, lmin, targets=tg, profile=pr, moved=self.moved,
+                          mixed=mixed)
+        clock = self._lap("pass1", clock)
         if ob is not None:
             ob.set_gradient(self.grad, self.inflow, g[2])
             ob.set_gradient(self.grad, self.outflow, g[2])
@@ -242,11 +251,15 @@ class Model:
             self.timing["halo_refresh"] += time.perf_counter() - t0
         if gh.size:  # the images' density gradient for pass 2
             MirrorPlane.mirror_columns(self.grad, gh, src, flip_rows=(1,))
+        if mixed is not None:
+            pack_gradient(self.grad, mixed, n)
         drho, gamma = self.drho[:n], self.gamma[:n]
         compute_fluid_rates(data, vol, p, self.grad, self.cells, prm, drho, self.gradp, self.visc, targets=tg,
-                            profile=pr, moved=self.moved)
+                            profile=pr, moved=self.moved, mixed=mixed)
+        clock = self._lap("pass2", clock)
         add_wall_terms(data, p, self.cells, prm, self.walls, self.gamma_table, self.wall_options,
                        drho, self.gradp, gamma, targets=tg, profile=pr)
+        clock = self._lap("walls", clock)
         if gh.size:
             gamma[gh] = 1.0
         finish_rates(data[:7, :n], self.gradp[:, :n], self.visc[:, :n], drho, gamma, g, out)
@@ -261,6 +274,12 @@ class Model:
         if gh.size:  # d(y)/dt = v and dv/dt flip sign: RK4 keeps each ghost its source's image
             MirrorPlane.mirror_columns(out, gh, src, flip_rows=(1, 4))
         self.timing["rates"] += time.perf_counter() - t_rates
+
+    def _lap(self, phase: str, since: float) -> float:
+        """Add the wall time since ``since`` to ``timing[phase]``; returns now."""
+        now = time.perf_counter()
+        self.timing[phase] += now - since
+        return now
 
     def accept_stage(self, state: np.ndarray, start: np.ndarray) -> bool:
         """True while no particle moved further than the skin allows since the cell list was
@@ -289,9 +308,11 @@ class Model:
             self.mirror.add_ghosts(st, self.grid.search_radius)
         if st.data.shape[1] != self._cap:
             self._alloc(st.data.shape[1])
+        t0 = time.perf_counter()
         perm, self.cells = build_cell_list(self.grid, st.positions, st.ids)
         self.moved = 0.0
         st.permute(perm)
+        self._lap("cell_list", t0)
         if self.mirror is not None:
             self.ghosts, self.ghost_src = MirrorPlane.sources(st)
         kinds = st.kinds

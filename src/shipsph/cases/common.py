@@ -73,7 +73,8 @@ def build_model(cfg: Config, *, dim: int, dx: float, fluid: Fluid, tank_mesh, do
     su = cfg.startup
     options = ModelOptions(dx=dx, cfl=nc.cfl, skin=nc.skin, clamp=nc.clamp, clamp_distance=nc.clamp_distance,
                            ramp_time=su.ramp_time, damping_time=su.damping_time, damping_rate=su.damping_rate,
-                           symmetry_plane=symmetry_plane, block_pairs=nc.centre_plane_blocking)
+                           symmetry_plane=symmetry_plane, block_pairs=nc.centre_plane_blocking,
+                           precision=nc.precision)
     model = Model(store, scheme, walls, WallOptions(gamma=nc.gamma, visibility=vis), grid, options)
     model.profile = profile
     return model

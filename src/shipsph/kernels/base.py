@@ -24,6 +24,7 @@ def kernel_wf(kid, r2, inv_h2, c):
     return gaussian.w_f(r2, inv_h2, c)
 
 
+
 @dataclass(frozen=True)
 class Kernel:
     """A radial kernel with its numbers.
@@ -57,6 +58,12 @@ class Kernel:
     @property
     def c(self) -> float:
         return _MODULES[self.kid].normalisation(self.h, self.dim)
+
+    @property
+    def f_scale(self) -> float:
+        """F = f_scale * shape(q): 2 C / h^2 (Gaussian: F = 2 C exp(-q^2) / h^2), 5 C / h^2
+        (Wendland: F = 5 C (1 - q/2)^3 / h^2); the mixed-precision passes' constant."""
+        return (2.0 if self.kid == GAUSSIAN else 5.0) * self.c / (self.h * self.h)
 
     @property
     def inv_h2(self) -> float:

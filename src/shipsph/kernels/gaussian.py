@@ -20,6 +20,8 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from shipsph.backend import device
 
 SUPPORT = 3.0  # R / h
@@ -64,3 +66,32 @@ def w_f(r2, inv_h2, c):
     """(W, F) at squared distance r2; beyond the support the caller masks (r2 < R^2)."""
     e = exp_neg(r2 * inv_h2)
     return c * (e - E9), 2.0 * c * e * inv_h2
+
+
+# float32 twins for the mixed-precision passes: every constant is a float32, so numba keeps
+# the arithmetic in single precision (a float64 literal would promote the whole expression)
+_EXP_C32 = tuple(np.float32(c) for c in _EXP_C)
+_NINE32, _SCALE32, _SHIFT32 = np.float32(9.0), np.float32(-0.03125), np.float32(0.140625)
+
+
+@device
+def exp_neg32(x):
+    """``exp_neg`` in float32 (relative error ~3e-7 on [0, 9])."""
+    c = _EXP_C32
+    u = min(x, _NINE32) * _SCALE32 + _SHIFT32
+    u2 = u * u
+    u4 = u2 * u2
+    b0 = (c[0] + c[1] * u) + (c[2] + c[3] * u) * u2
+    b1 = (c[4] + c[5] * u) + (c[6] + c[7] * u) * u2
+    p = b0 + (b1 + c[8] * u4) * u4
+    p = p * p
+    p = p * p
+    p = p * p
+    p = p * p
+    return p * p
+
+
+@device
+def f32(r2, inv_h2, c2):
+    """F in float32 from r2, 1/h^2 and c2 = 2 C / h^2 (all float32)."""
+    return c2 * exp_neg32(r2 * inv_h2)

@@ -8,6 +8,8 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from shipsph.backend import device
 
 SUPPORT = 2.0
@@ -27,3 +29,15 @@ def w_f(r2, inv_h2, c):
     t = max(1.0 - 0.5 * q, 0.0)
     t3 = t * t * t
     return c * t3 * t * (2.0 * q + 1.0), 5.0 * c * t3 * inv_h2
+
+
+_ONE32, _HALF32 = np.float32(1.0), np.float32(0.5)
+_ZERO32 = np.float32(0.0)
+
+
+@device
+def f32(r2, inv_h2, c5):
+    """F in float32 from r2, 1/h^2 and c5 = 5 C / h^2 (all float32)."""
+    q = math.sqrt(r2 * inv_h2)
+    t = max(_ONE32 - _HALF32 * q, _ZERO32)
+    return c5 * t * t * t

@@ -13,8 +13,8 @@ import numpy as np
 from shipsph.kernels import Kernel
 
 # indices into the packed parameter array
-KID, INV_H2, KC, R2, DIM, RHO0, C0, DELTA_HC0, ALPHA_HC0_RHO0, GX, GY, GZ, DET_MIN, LMIN_MIN = range(14)
-N_PARAMS = 14
+KID, INV_H2, KC, R2, DIM, RHO0, C0, DELTA_HC0, ALPHA_HC0_RHO0, GX, GY, GZ, DET_MIN, LMIN_MIN, F_SCALE = range(15)
+N_PARAMS = 15
 
 
 @dataclass(frozen=True)
@@ -58,4 +58,5 @@ def pack_params(sp: SchemeParams, gravity=None) -> np.ndarray:
     a[GX], a[GY], a[GZ] = g
     a[DET_MIN] = det_min
     a[LMIN_MIN] = sp.lmin_min
+    a[F_SCALE] = k.f_scale
     return a

@@ -33,6 +33,7 @@ from shipsph.neighbours.window import cell_window, strip_range
 from shipsph.backend import device, parallel, prange
 from shipsph.kernels import kernel_wf
 from shipsph.physics.linalg import sym_inverse_guarded
+from shipsph.physics.mixed import compute_fluid_rates_mixed, compute_gradients_mixed
 from shipsph.physics.params import (
     ALPHA_HC0_RHO0,
     DELTA_HC0,
@@ -194,7 +195,7 @@ def target_indices(n: int, targets=None) -> np.ndarray:
 
 
 def compute_gradients(data, vol, cells, prm, grad, lmin, n=None, bmat=None, targets=None, profile=None,
-                      moved=None) -> None:
+                      moved=None, mixed=None) -> None:
     """Pass 1 for ``targets`` (default: the first ``n`` particles, all by default).
 
     data: (>=7, N) block (x, y, z, u, v, w, rho); vol: (N,) volumes m/rho [m^d];
@@ -203,22 +204,31 @@ def compute_gradients(data, vol, cells, prm, grad, lmin, n=None, bmat=None, targ
     whose crossing pairs are dropped (the blocking variant), None for the plain loop.
     ``moved``: the largest displacement of any particle since ``cells`` was built (the
     model measures it each stage; None assumes the skin bound, always safe).
+    ``mixed``: the float32 block of ``physics.mixed.pack_mixed`` to run the plain loop in
+    mixed precision (None: double); the blocking variant always runs in double.
     """
     n = data.shape[1] if n is None else n
     bmat = _NO_MATRIX if bmat is None else bmat
     frame = scan_frame(cells, prm, moved)
     for blocking, tg, pr in _variants(data, target_indices(n, targets), profile):
+        if mixed is not None and not blocking:
+            compute_gradients_mixed(data, mixed, cells, prm, grad, lmin, tg, bmat=bmat, moved=moved)
+            continue
         _GRADIENTS[blocking](tg, data, vol, cells.cell, cells.start, cells.grid.shape_array, frame, prm, grad, lmin,
                              bmat, pr.mask, pr.frame)
 
 
 def compute_fluid_rates(data, vol, p, grad, cells, prm, drho, gradp, visc, n=None, targets=None,
-                        profile=None, moved=None) -> None:
-    """Pass 2 (particle-particle terms) for ``targets`` (default: the first ``n``); ``profile``
-    and ``moved`` as in ``compute_gradients``."""
+                        profile=None, moved=None, mixed=None) -> None:
+    """Pass 2 (particle-particle terms) for ``targets`` (default: the first ``n``); ``profile``,
+    ``moved`` and ``mixed`` as in ``compute_gradients`` (with ``mixed``, its gradient rows
+    must hold ``grad``: ``physics.mixed.pack_gradient``)."""
     n = data.shape[1] if n is None else n
     frame = scan_frame(cells, prm, moved)
     for blocking, tg, pr in _variants(data, target_indices(n, targets), profile):
+        if mixed is not None and not blocking:
+            compute_fluid_rates_mixed(data, mixed, cells, prm, drho, gradp, visc, tg, moved=moved)
+            continue
         _FLUID_RATES[blocking](tg, data, vol, p, grad, cells.cell, cells.start, cells.grid.shape_array, frame, prm,
                                drho, gradp, visc, pr.mask, pr.frame)
 
