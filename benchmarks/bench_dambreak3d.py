@@ -1,7 +1,7 @@
 """Throughput of the delta-SPH core on the 3D dam break.
 
     python benchmarks/bench_dambreak3d.py [--a-over-dx 50] [--steps 3] [--out FILE.json]
-    python benchmarks/bench_dambreak3d.py --ab COMMIT [--rounds 2] [--threads 2] ...
+    python benchmarks/bench_dambreak3d.py --ab COMMIT [--rounds 2] [--threads 2] [--case towing] ...
 
 Reports, from real time steps (``Model.step``, timed per phase by ``Model.timing``):
 
@@ -50,10 +50,11 @@ def cpu_name() -> str:
     return platform.processor() or "unknown"
 
 
-def build(a_over_dx: int, extra=()):
+def build(a_over_dx: int, extra=(), case: str = "dambreak3d"):
     from shipsph import cases
 
-    return cases.build("dambreak3d", [f"geometry.a_over_dx={a_over_dx}", "run.progress=false", *extra]).model
+    size = [f"geometry.a_over_dx={a_over_dx}"] if case == "dambreak3d" else []
+    return cases.build(case, [*size, "run.progress=false", *extra]).model
 
 
 def time_steps(m, steps: int) -> tuple[float, float]:
@@ -68,7 +69,7 @@ def child(args) -> None:
     """Whole steps only, through the API every commit has (the A/B child)."""
     from shipsph.backend import set_threads
 
-    m = build(args.a_over_dx, args.set)
+    m = build(args.a_over_dx, args.set, args.case)
     set_threads(args.threads)
     for _ in range(args.warm_steps):
         m.step()
@@ -152,7 +153,8 @@ def ab(args) -> dict:
                        capture_output=True)
     trees = {"old": old / "src", "new": ROOT / "src"}
     runs: dict[str, list] = {k: [] for k in trees}
-    cmd = [sys.executable, __file__, "--child", "--a-over-dx", str(args.a_over_dx), "--steps", str(args.steps),
+    cmd = [sys.executable, __file__, "--child", "--case", args.case, "--a-over-dx", str(args.a_over_dx),
+           "--steps", str(args.steps),
            "--threads", str(args.threads), "--warm-steps", str(args.warm_steps)]
     for s in args.set:
         cmd += ["--set", s]
@@ -163,7 +165,8 @@ def ab(args) -> dict:
             runs[name].append(json.loads(out.strip().splitlines()[-1]))
     mean = {k: float(np.mean([r["step_wall_s"] for r in v])) for k, v in runs.items()}
     cpu = {k: float(np.mean([r["step_cpu_s"] for r in v])) for k, v in runs.items()}
-    return {"cpu": cpu_name(), "old_commit": args.ab, "threads": args.threads, "a_over_dx": args.a_over_dx,
+    return {"cpu": cpu_name(), "case": args.case, "old_commit": args.ab, "threads": args.threads,
+            "a_over_dx": args.a_over_dx, "steps": args.steps,
             "particles": runs["new"][0]["particles"], "runs": runs, "mean_step_wall_s": mean,
             "mean_step_cpu_s": cpu, "speedup_wall": mean["old"] / mean["new"], "speedup_cpu": cpu["old"] / cpu["new"]}
 
@@ -176,6 +179,7 @@ def main() -> None:
     ap.add_argument("--threads", type=int, default=2, help="A/B and child runs")
     ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                     help="a case override (with --ab: for both trees, so only keys the older commit knows)")
+    ap.add_argument("--case", default="dambreak3d", help="A/B only: the case to time (its defaults but a/dx)")
     ap.add_argument("--ab", metavar="COMMIT", help="time this older commit against the working tree")
     ap.add_argument("--rounds", type=int, default=2)
     ap.add_argument("--child", action="store_true", help=argparse.SUPPRESS)

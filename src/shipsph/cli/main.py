@@ -151,7 +151,9 @@ def _run(args) -> int:
 
 def _check(args) -> int:
     from shipsph import cases
+    from shipsph.backend import get_threads
     from shipsph.physics import time_step
+    from shipsph.simulation.cost import step_seconds
 
     cfg = cases.load_config(args.case, args.set)
     sim = cases.build(cfg)
@@ -159,18 +161,13 @@ def _check(args) -> int:
     dt = time_step(m.kernel.h_ref, m.scheme.c0, cfg.numerics.cfl, m.scheme.alpha, m.scheme.dim, None)
     steps = math.ceil(cfg.run.t_end / dt)
     w = m.walls
-    # particle store + work arrays and RK4 buffers (424 B/particle measured in 3D) + wall elements
-    mem = m.store.n * 424 + sum(a.nbytes for a in (w.pos, w.normal, w.area, w.vel, w.corners, w.size))
-    # particle-evaluations per second per thread measured on the 2-core development machine
-    # (benchmarks/README.md: 3D dam break 75 k/s on one thread; validation/README.md: 2D tanks
-    # ~1 M/s on one thread); wall-dominated small cases run slower
-    from shipsph.backend import get_threads
-
-    rate = (0.075e6 if m.scheme.dim == 3 else 1.0e6) * get_threads()
-    est = steps * 4 * m.store.n / rate
+    # particle store, work arrays, the float32 block and RK4 buffers (424 + 60 B/particle in 3D) + walls
+    mem = m.store.n * 484 + sum(a.nbytes for a in (w.pos, w.normal, w.area, w.vel, w.corners, w.size))
+    step_s = step_seconds(m, get_threads())  # per-particle costs of a reference machine (simulation/cost.py)
+    est = steps * step_s
     print(json.dumps({
         "case": cfg.case, "particles": m.store.n, "wall_elements": m.walls.n,
-        "memory_MB": round(mem / 2**20, 2), "dt_s": dt, "steps": steps,
+        "memory_MB": round(mem / 2**20, 2), "dt_s": dt, "steps": steps, "step_s": float(f"{step_s:.4g}"),
         "estimated_run_time_s": round(est, 1), "config_sha256": cfg.digest(),
     }, indent=1))
     return 0

@@ -24,7 +24,6 @@ def kernel_wf(kid, r2, inv_h2, c):
     return gaussian.w_f(r2, inv_h2, c)
 
 
-
 @dataclass(frozen=True)
 class Kernel:
     """A radial kernel with its numbers.

@@ -69,23 +69,28 @@ def w_f(r2, inv_h2, c):
 
 
 # float32 twins for the mixed-precision passes: every constant is a float32, so numba keeps
-# the arithmetic in single precision (a float64 literal would promote the whole expression)
-_EXP_C32 = tuple(np.float32(c) for c in _EXP_C)
-_NINE32, _SCALE32, _SHIFT32 = np.float32(9.0), np.float32(-0.03125), np.float32(0.140625)
+# the arithmetic in single precision (a float64 literal would promote the whole expression).
+# exp(y - 9/16) on |y| <= 9/16, degree-7 Chebyshev interpolant in monomial form, then three
+# squarings: float32 needs fewer digits than float64, and every squaring doubles the relative
+# error, so a wider interval with fewer squarings is both shorter and more accurate in float32
+# (1.4e-6 against 3.3e-6 for the float64 scheme evaluated in float32)
+_EXP_C32 = tuple(np.float32(c) for c in (
+    0.5697828236156187, 0.56978282417376, 0.28489152510701576, 0.09496382759031975,
+    0.023739170900367795, 0.004747923381987976, 0.0008003519766307495, 0.00011417489829489167))
+_NINE32, _SCALE32, _SHIFT32 = np.float32(9.0), np.float32(-0.125), np.float32(0.5625)
 
 
 @device
 def exp_neg32(x):
-    """``exp_neg`` in float32 (relative error ~3e-7 on [0, 9])."""
+    """exp(-x) for 0 <= x <= 9 in float32 (x clipped to 9; relative error below 1.5e-6):
+    exp(-x/8) by a degree-7 polynomial (Estrin's scheme), then three squarings."""
     c = _EXP_C32
     u = min(x, _NINE32) * _SCALE32 + _SHIFT32
     u2 = u * u
     u4 = u2 * u2
     b0 = (c[0] + c[1] * u) + (c[2] + c[3] * u) * u2
     b1 = (c[4] + c[5] * u) + (c[6] + c[7] * u) * u2
-    p = b0 + (b1 + c[8] * u4) * u4
-    p = p * p
-    p = p * p
+    p = b0 + b1 * u4
     p = p * p
     p = p * p
     return p * p

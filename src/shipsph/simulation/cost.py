@@ -1,0 +1,68 @@
+"""What a run will cost, from the model's counts and per-particle costs measured on a
+reference machine (``benchmarks/calibrate_cost.py`` re-measures them).
+
+One RK stage costs, per thread,
+
+    t_stage = N_targets c_fluid + N_near c_wall + N c_rest
+
+with N_near the particles in cells within the scan reach of a cell holding wall elements
+(the wall terms' work sits there), c_fluid the two fluid passes per particle, c_wall the wall
+terms per near-wall particle and c_rest everything else a step does (RK4 block operations,
+EOS, the cell list, the clamp), per particle. A step is four stages; threads divide it with
+the measured parallel efficiency.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from shipsph.particles import FLUID
+
+#: seconds per particle and RK stage on one thread, by (dimension, precision): measured on the
+#: 2-core AMD EPYC (Zen 2, AVX2) of session 8 by benchmarks/calibrate_cost.py (3D: the dam break
+#: at a/dx = 30 and the towing case; 2D: the dam break at a/dx = 80); double: the fluid passes
+#: 1.42x slower (benchmarks/README.md)
+COSTS = {
+    (3, "mixed"): {"fluid": 6.0e-6, "wall": 5.0e-6, "rest": 0.6e-6},
+    (3, "double"): {"fluid": 8.5e-6, "wall": 5.0e-6, "rest": 0.6e-6},
+    (2, "mixed"): {"fluid": 1.5e-6, "wall": 1.8e-6, "rest": 0.16e-6},
+    (2, "double"): {"fluid": 2.1e-6, "wall": 1.8e-6, "rest": 0.16e-6},
+}
+#: speed-up per added thread: 2 threads ran 1.41-1.52x faster than one on that (shared) host
+#: (session 6, on an idle Xeon: 1.9x); a machine of its own does better than this estimate
+PARALLEL_EFFICIENCY = 0.5
+
+
+def near_wall_count(model) -> int:
+    """Particles in cells within the grid's reach of a cell that holds wall elements."""
+    g, w = model.grid, model.walls
+    if w.n == 0 or model.store.n == 0:
+        return 0
+    nx, ny, nz = g.shape
+    mark = np.zeros((nz, ny, nx), dtype=bool)
+    ijk = g.cell_coords(w.pos)
+    mark[ijk[2], ijk[1], ijk[0]] = True
+    r = g.reach
+    for axis in range(3):  # dilate by the reach along each axis: the scan window is a box
+        if mark.shape[axis] == 1:
+            continue
+        grown = mark.copy()
+        for s in range(1, r + 1):
+            src = [slice(None)] * 3
+            dst = [slice(None)] * 3
+            src[axis], dst[axis] = slice(0, -s), slice(s, None)
+            grown[tuple(dst)] |= mark[tuple(src)]
+            grown[tuple(src)] |= mark[tuple(dst)]
+        mark = grown
+    p = g.cell_coords(model.store.positions)
+    return int(mark[p[2], p[1], p[0]].sum())
+
+
+def step_seconds(model, threads: int) -> float:
+    """Estimated wall seconds per time step of ``model`` on ``threads`` threads."""
+    c = COSTS[model.scheme.dim, model.options.precision]
+    n = model.store.n
+    targets = int(np.count_nonzero(model.store.kinds == FLUID))
+    stage = targets * c["fluid"] + near_wall_count(model) * c["wall"] + n * c["rest"]
+    speedup = 1.0 + (max(threads, 1) - 1) * PARALLEL_EFFICIENCY
+    return 4.0 * stage / speedup
