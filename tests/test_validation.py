@@ -62,7 +62,7 @@ def test_hydrostatic_tank_2d_seed_walls_drift(hydrostatic20):
 @pytest.fixture(scope="module")
 def front_errors(validation_data):
     out = {}
-    for res_ in (20, 40):
+    for res_ in (10, 20, 40):
         sim, res = run_case("dambreak2d", [f"geometry.a_over_dx={res_}"])
         out[res_] = dam_break_front_errors(res.rows, sim.config.geometry.a, validation_data)
     return out
@@ -73,10 +73,16 @@ def test_dam_break_2d_front_against_martin_moyce(front_errors):
     assert front_errors[20]["max_abs_rel_error"] < 0.10
 
 
-@pytest.mark.xfail(strict=True, reason="measured: the free-slip front runs further ahead of the experiment "
-                   "when refined (max error 8.9 % at a/dx = 20, 14.1 % at 40, see validation/README.md)")
-def test_dam_break_2d_front_closer_when_refined(front_errors):
-    assert front_errors[40]["max_abs_rel_error"] < front_errors[20]["max_abs_rel_error"]
+def test_dam_break_2d_front_converges_when_refined(front_errors):
+    """The front position at the experiment's times converges as dx halves: the change from
+    a/dx = 20 to 40 is less than 0.75 of the change from 10 to 20 (measured 0.58; 0.55 from 20 to
+    40 to 80, validation/README.md). It converges to a front ahead of the experiment: the
+    free-slip inviscid model has no floor friction, so "closer to the experiment when refined"
+    (the earlier, withdrawn criterion) is out of its reach."""
+    z = {r: np.array(e["Z_sph"]) for r, e in front_errors.items()}
+    coarse, fine = np.abs(z[20] - z[10]).max(), np.abs(z[40] - z[20]).max()
+    assert coarse > 0.05  # the runs differ: the test compares real increments
+    assert fine < 0.75 * coarse, (coarse, fine)
 
 
 def test_dam_break_2d_no_wall_penetration(front_errors):
