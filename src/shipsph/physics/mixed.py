@@ -28,8 +28,8 @@ import numpy as np
 from shipsph.backend import device, parallel, prange
 from shipsph.kernels import GAUSSIAN, WENDLAND, gaussian, wendland
 from shipsph.neighbours.window import FRAME_CELL, FRAME_OX, FRAME_OY, FRAME_OZ, cell_window, strip_range
-from shipsph.physics.linalg import sym_inverse_guarded
-from shipsph.physics.params import ALPHA_HC0_RHO0, DELTA_HC0, DET_MIN, DIM, F_SCALE, INV_H2, KID, LMIN_MIN, R2, RHO0
+from shipsph.physics.totals import store_fluid_rates, store_gradient
+from shipsph.physics.params import ALPHA_HC0_RHO0, DELTA_HC0, F_SCALE, INV_H2, KID, R2, RHO0
 
 # rows of the float32 block
 OX, OY, OZ, IX, IY, IZ, DRHO0, VOL, U, V, W, P, GRX, GRY, GRZ = range(15)
@@ -101,7 +101,6 @@ def _make_gradients32(kid):
     def gradients32(targets, data, d32, cell, start, shape, frame, prm, grad, lmin, bmat):
         inv_h2, cf, r2max = np.float32(prm[INV_H2]), np.float32(prm[F_SCALE]), np.float32(prm[R2])
         size = np.float32(frame[FRAME_CELL])
-        dim = int(prm[DIM])
         nx, ny = shape[0], shape[1]
         for t in prange(targets.size):
             i = targets[t]
@@ -144,16 +143,7 @@ def _make_gradients32(kid):
                     gx += sgx
                     gy += sgy
                     gz += sgz
-            lxx, lxy, lxz, lyy, lyz, lzz, lm = sym_inverse_guarded(
-                dim, bxx, bxy, bxz, byy, byz, bzz, prm[DET_MIN], prm[LMIN_MIN]
-            )
-            grad[0, i] = lxx * gx + lxy * gy + lxz * gz
-            grad[1, i] = lxy * gx + lyy * gy + lyz * gz
-            grad[2, i] = lxz * gx + lyz * gy + lzz * gz
-            lmin[i] = lm
-            if bmat.shape[1] > 0:
-                bmat[0, i], bmat[1, i], bmat[2, i] = bxx, bxy, bxz
-                bmat[3, i], bmat[4, i], bmat[5, i] = byy, byz, bzz
+            store_gradient(i, prm, bxx, bxy, bxz, byy, byz, bzz, gx, gy, gz, grad, lmin, bmat)
 
     return gradients32
 
@@ -215,14 +205,7 @@ def _make_fluid_rates32(kid):
                     vx += svx
                     vy += svy
                     vz += svz
-            drho_out[i] = -rhoi64 * div + dhc0 * dd
-            gradp[0, i] = px
-            gradp[1, i] = py
-            gradp[2, i] = pz
-            s = ahc0r0 / rhoi64
-            visc[0, i] = s * vx
-            visc[1, i] = s * vy
-            visc[2, i] = s * vz
+            store_fluid_rates(i, rhoi64, div, dd, px, py, pz, vx, vy, vz, dhc0, ahc0r0, drho_out, gradp, visc)
 
     return fluid_rates32
 

@@ -32,17 +32,14 @@ from shipsph.geometry.profile import CentrePlaneProfile, pair_blocked
 from shipsph.neighbours.window import cell_window, strip_range
 from shipsph.backend import device, parallel, prange
 from shipsph.kernels import kernel_wf
-from shipsph.physics.linalg import sym_inverse_guarded
 from shipsph.physics.mixed import compute_fluid_rates_mixed, compute_gradients_mixed
+from shipsph.physics.totals import store_fluid_rates, store_gradient
 from shipsph.physics.params import (
     ALPHA_HC0_RHO0,
     DELTA_HC0,
-    DET_MIN,
-    DIM,
     INV_H2,
     KC,
     KID,
-    LMIN_MIN,
     R2,
 )
 
@@ -70,7 +67,6 @@ def _make_gradients(blocking: bool):
     def gradients(targets, data, vol, cell, start, shape, frame, prm, grad, lmin, bmat, mask, pframe):
         kid = int(prm[KID])
         inv_h2, kc, r2max = prm[INV_H2], prm[KC], prm[R2]
-        dim = int(prm[DIM])
         nx, ny = shape[0], shape[1]
         for t in prange(targets.size):
             i = targets[t]
@@ -95,16 +91,7 @@ def _make_gradients(blocking: bool):
                         gx += drho * dx
                         gy += drho * dy
                         gz += drho * dz
-            lxx, lxy, lxz, lyy, lyz, lzz, lm = sym_inverse_guarded(
-                dim, bxx, bxy, bxz, byy, byz, bzz, prm[DET_MIN], prm[LMIN_MIN]
-            )
-            grad[0, i] = lxx * gx + lxy * gy + lxz * gz
-            grad[1, i] = lxy * gx + lyy * gy + lyz * gz
-            grad[2, i] = lxz * gx + lyz * gy + lzz * gz
-            lmin[i] = lm
-            if bmat.shape[1] > 0:  # the raw B for diagnostics (free surface, tests)
-                bmat[0, i], bmat[1, i], bmat[2, i] = bxx, bxy, bxz
-                bmat[3, i], bmat[4, i], bmat[5, i] = byy, byz, bzz
+            store_gradient(i, prm, bxx, bxy, bxz, byy, byz, bzz, gx, gy, gz, grad, lmin, bmat)
 
     return gradients
 
@@ -153,14 +140,7 @@ def _make_fluid_rates(blocking: bool):
                         vx += pv * dx
                         vy += pv * dy
                         vz += pv * dz
-            drho_out[i] = -rhoi * div + dhc0 * dd
-            gradp[0, i] = px
-            gradp[1, i] = py
-            gradp[2, i] = pz
-            s = ahc0r0 / rhoi
-            visc[0, i] = s * vx
-            visc[1, i] = s * vy
-            visc[2, i] = s * vz
+            store_fluid_rates(i, rhoi, div, dd, px, py, pz, vx, vy, vz, dhc0, ahc0r0, drho_out, gradp, visc)
 
     return fluid_rates
 
