@@ -58,6 +58,34 @@ def test_uniform_stream_3d_half_channel_with_symmetry_plane():
     assert res.column("inside_walls").max() == 0 and res.column("clamp_events").max() == 0
 
 
+def test_layered_stream_3d_stays_flat_and_its_layers_do_not_mix():
+    """METHOD 9.8 repeated on the two-layer lattice (METHOD 6, issue 16): the surface flat within
+    dx_f/2, no bump at the inflow, the stream within 1 % of U, and the mixing counts at zero.
+
+    The volume is checked to 1 %, not the uniform channel's 0.5 %: this channel holds 386 coarse
+    particles, each 0.2 % of the water, and the count of those between the buffers moves by one
+    to four as the lattice planes cross x_in and x_out out of step (measured: +0.78 % at most,
+    +0.39 % at the end; the uniform channel at the same dx_f: +0.06 %, one particle)."""
+    t_end = 10 * 2.0 / 0.5 * math.sqrt(1.0 / G)
+    sim = build("channel3d", ["run.progress=false", "geometry.length=2.0", "geometry.depth_over_dx=12",
+                              "geometry.layered=true", f"run.t_end={t_end}", f"run.output_interval={t_end / 20}"])
+    m = sim.model
+    dx = m.options.dx
+    assert m.store["m"].max() > 3.0 * m.store["m"].min()  # two lattices
+    res = sim.run()
+    g = sim.config.geometry
+    U = g.froude * math.sqrt(G * g.depth)
+    t = res.column("time")
+    after = t > g.ramp_time * math.sqrt(g.depth / G) + 0.5 * g.length * g.depth / U
+    vol = res.column("fluid_volume")
+    assert np.max(np.abs(vol / vol[0] - 1.0)) < 0.01, np.max(np.abs(vol / vol[0] - 1.0))
+    assert np.max(np.abs(res.column("mean_u")[after] / U - 1.0)) < 0.01
+    assert np.max(res.column("eta_max")) < 0.5 * dx, np.max(res.column("eta_max")) / dx
+    assert np.max(np.abs(res.column("eta_inflow")[after])) < 0.1 * dx
+    assert res.column("inside_walls").max() == 0
+    assert res.column("coarse_above").max() == 0 and res.column("fine_below").max() == 0
+
+
 def test_restart_halfway_resumes_the_stream_bit_for_bit(tmp_path):
     ref = tmp_path / "ref"
     opts = ["run.progress=false", "run.t_end=6.0", "run.output_interval=0.5", "run.checkpoint_every=400",

@@ -181,3 +181,44 @@ def test_channel_with_buffers_same_answer_on_ranks(serial_stream, tmp_path, rank
         assert attrs[k] == ref_attrs[k]
     for k in ("openings_volume_in", "openings_volume_out"):  # sums over ranks: equal to round-off
         assert attrs[k] == pytest.approx(ref_attrs[k], rel=1e-12)
+
+
+LAYERED = ["channel3d", "--set", "geometry.length=2.0", "--set", "geometry.depth_over_dx=12", "--set", "geometry.layered=true",
+           "--set", "run.t_end=3", "--set", "run.output_interval=0.05", "--set", "run.progress=false",
+           "--set", "run.snapshot_every=0", "--set", "run.balance_every=10", "--set", "run.checkpoint_every=60",
+           "--set", "run.checkpoints_kept=10"]
+
+
+def _run_layered(ranks: int, out: Path, *extra):
+    env = dict(os.environ, NUMBA_NUM_THREADS="2")
+    cmd = [MPIEXEC, "-n", str(ranks), sys.executable, "-m", "shipsph.cli.main", "run", *LAYERED,
+           "--set", "numerics.threads=1", "--out", str(out), *extra]
+    res = subprocess.run(cmd, capture_output=True, text=True, timeout=300, env=env)
+    assert res.returncode == 0, res.stderr[-3000:]
+    return res
+
+
+def test_layered_channel_same_answer_on_one_two_three_ranks_and_after_a_restart(tmp_path):
+    """Two lattices, two particle masses, inflow copies of both: the ids, kinds and state are
+    those of the serial run, bit for bit, on 2 and 3 ranks and resumed from a mid-run checkpoint."""
+    serial = tmp_path / "r1"
+    _run_layered(1, serial, "--set", "run.max_steps=180")
+    ref, ref_attrs = _final(serial)
+    assert ref_attrs["step"] == 180 and ref_attrs["openings_created"] > 100
+    masses = np.unique(np.round(ref["data"][7] / ref["data"][7].min(), 1))
+    assert len(masses) >= 2 and masses.max() > 3.0  # both layers' masses present (1.5^3 = 3.4)
+    for ranks in (2, 3):
+        out = tmp_path / f"r{ranks}"
+        _run_layered(ranks, out, "--set", "run.max_steps=180")
+        got, _ = _final(out)
+        assert np.array_equal(got["gid"], ref["gid"]) and np.array_equal(got["data"], ref["data"]), ranks
+    again = tmp_path / "again"
+    shutil.copytree(serial, again)
+    ckpts = list_checkpoints(again / "checkpoints")
+    for later in ckpts[1:]:  # keep the first (step 60) only
+        later.unlink()
+    res = _run_layered(2, again, "--set", "run.max_steps=180", "--resume", "auto")
+    assert "resumed from" in res.stderr
+    got, attrs = _final(again)
+    assert attrs["step"] == 180 and np.array_equal(got["data"], ref["data"])
+    assert (again / "diagnostics.csv").read_text() == (serial / "diagnostics.csv").read_text()

@@ -54,6 +54,15 @@ RUNS = {
     "hydrostatic2d-40-jittered": ("hydrostatic2d", ["geometry.depth_over_dx=40"]),
     "hydrostatic3d-15-jittered": ("hydrostatic3d", ["geometry.depth_over_dx=15"]),
     "hydrostatic3d-20-jittered": ("hydrostatic3d", ["geometry.depth_over_dx=20"]),
+    # multi-resolution (METHOD 6): the water below 0.5 H on a coarser lattice (3:2, the seed's, or 4:3)
+    "hydrostatic3d-24-layered": ("hydrostatic3d", ["geometry.depth_over_dx=24", "geometry.layered=true",
+                                                   "geometry.interface_depth=0.5"]),
+    "hydrostatic3d-24-layered-43": ("hydrostatic3d", ["geometry.depth_over_dx=24", "geometry.layered=true",
+                                                      "geometry.interface_depth=0.5", "numerics.layer_ratio=4:3"]),
+    # the coarse layers alone: uniform lattices at the coarse layers' h/dx (0.89, 1.0), the same h
+    "hydrostatic3d-16-h0.89": ("hydrostatic3d", ["geometry.depth_over_dx=16", "numerics.h_over_dx=0.8867"]),
+    "hydrostatic3d-18-h1.0": ("hydrostatic3d", ["geometry.depth_over_dx=18", "numerics.h_over_dx=1.0"]),
+    "hydrostatic3d-24-jittered": ("hydrostatic3d", ["geometry.depth_over_dx=24"]),
     "dambreak2d-20": ("dambreak2d", ["geometry.a_over_dx=20"]),
     "dambreak2d-40": ("dambreak2d", ["geometry.a_over_dx=40"]),
     "dambreak2d-80": ("dambreak2d", ["geometry.a_over_dx=80"]),

@@ -44,6 +44,7 @@ class NumericsConfig:
     centre_plane_blocking: bool = spec(False, "R3 for half hulls: drop from the SPH sums the pairs (particle-image, particle-wall element) whose segment crosses the symmetry plane inside the hull's centre-plane profile. Off by default: it leaves the blocked particles' supports open along the keel's shadow and the symmetric pressure sum then pushes them onto the hull (Wigley T/dx = 4: 24x the clamp events, 10x max|u|, validation/README.md). The wall clamp ignores far-side elements either way")
     inflow_relaxation_rate: float = spec(10.0, "channels: damping rate of the vertical velocity at the inflow end of the relaxation zone (geometry.inflow_relaxation), falling smoothly to 0 along it; it lets the free-surface layer coming out of the exact hydrostatic buffer settle without radiating a stationary wave (0: off)", "sqrt(g/H)", ge=0.0)
     precision: str = spec("mixed", "floating point of the fluid passes: 'mixed' (pair geometry, kernel and per-strip partial sums in float32 from local-origin offsets, every particle total and the state in float64; 1.4x faster passes) or 'double' (float64 throughout)", choices=("mixed", "double"))
+    layer_ratio: str = spec("3:2", "coarse over fine spacing of a layered lattice (geometry.layered): '3:2' (the seed's; coarse h/dx = 0.89) or '4:3' (coarse h/dx = 1.0)", choices=("3:2", "4:3"))
     skin: float = spec(0.2, "neighbour-list skin as a fraction of the support radius", gt=0.0, le=1.0)
     threads: int = spec(0, "compute threads (0: all cores)", ge=0)
 

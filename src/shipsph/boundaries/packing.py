@@ -27,26 +27,30 @@ from shipsph.physics import compute_fluid_rates, pack_params
 FIRST_LAYER_GAMMA = 0.8  # below: the first layer beside a wall (gamma(dx/2) = 0.70 Gaussian, 0.68 Wendland)
 
 
-def _with_images(pos: np.ndarray, band: float, z_fs: float, symmetry: bool) -> np.ndarray:
-    """pos (3, n) followed by its mirror images about y = 0 and z = z_fs within ``band``."""
-    parts = [pos]
+def _with_images(pos: np.ndarray, band: float, z_fs: float, symmetry: bool) -> tuple[np.ndarray, np.ndarray]:
+    """pos (3, n) followed by its mirror images about y = 0 and z = z_fs within ``band``, and
+    the index of the particle each point images."""
+    src = np.arange(pos.shape[1])
     if symmetry:
-        near = pos[:, pos[1] < band].copy()
-        near[1] = -near[1]
-        parts.append(near)
-    allp = np.concatenate(parts, axis=1)
-    top = allp[:, allp[2] > z_fs - band].copy()
-    top[2] = 2.0 * z_fs - top[2]
-    return np.concatenate([allp, top], axis=1)
+        near = np.flatnonzero(pos[1] < band)
+        src = np.concatenate([src, near])
+    allp = pos[:, src].copy()
+    if symmetry:
+        allp[1, pos.shape[1]:] *= -1.0
+    top = np.flatnonzero(allp[2] > z_fs - band)
+    img = allp[:, top]
+    img[2] = 2.0 * z_fs - img[2]
+    return np.concatenate([allp, img], axis=1), np.concatenate([src, src[top]])
 
 
 def consistency_vectors(pos: np.ndarray, vol: float, scheme, walls, grid, z_fs: float, symmetry: bool,
                         table: GammaTable | None = None, visibility: float | None = None,
                         profile=None, gamma_out: np.ndarray | None = None) -> np.ndarray:
-    """E_i (3, n) [1/m] for particles at ``pos`` (3, n), all with volume ``vol``; ``gamma_out``
+    """E_i (3, n) [1/m] for particles at ``pos`` (3, n) of volume ``vol`` (one for all, or one
+    each: a layered lattice); ``gamma_out``
     (n,), when given, receives their geometric gamma (1: no wall element within the support)."""
     n = pos.shape[1]
-    full = _with_images(pos, grid.search_radius, z_fs, symmetry)
+    full, src = _with_images(pos, grid.search_radius, z_fs, symmetry)
     m = full.shape[1]
     ids = np.arange(m, dtype=np.int64)
     perm, cells = build_cell_list(grid, full, ids)
@@ -57,7 +61,8 @@ def consistency_vectors(pos: np.ndarray, vol: float, scheme, walls, grid, z_fs: 
     inv[perm] = np.arange(m)
     targets = np.sort(inv[:n])
     prm = pack_params(scheme, gravity=np.zeros(3))
-    ones, volume = np.ones(m), np.full(m, vol)
+    ones = np.ones(m)
+    volume = np.full(m, vol) if np.ndim(vol) == 0 else np.asarray(vol, dtype=float)[src][perm]
     grad = np.zeros((3, m))
     drho, gp, visc = np.zeros(m), np.zeros((3, m)), np.zeros((3, m))
     compute_fluid_rates(data, volume, ones, grad, cells, prm, drho, gp, visc, targets=targets, profile=profile)
@@ -95,11 +100,13 @@ def jitter_lattice(p: np.ndarray, dx: float, amplitude: float, gamma: np.ndarray
     p += shake
 
 
-def pack_particles(pos: np.ndarray, dx: float, scheme, walls, grid, z_fs: float, symmetry: bool = False,
+def pack_particles(pos: np.ndarray, dx, scheme, walls, grid, z_fs: float, symmetry: bool = False,
                    iterations: int = 100, beta: float = 0.5, visibility: float | None = None,
                    movable=None, profile=None, block_pairs: bool = False,
                    standoff: float = 0.4, jitter: float = 0.0) -> tuple[np.ndarray, list[float]]:
     """Relax ``pos`` (n, 3); returns the new positions and the history of max |E| dx.
+    dx: the particle spacing [m], one for all or one per particle (a layered lattice: every
+    shift, bound and volume scales with the particle's own spacing).
 
     standoff: the packing keeps particles at least this many dx from the walls (its own clamp).
     At the run's clamp distance (0.25 dx) the E descent left 3 % of the particles next to a
@@ -113,6 +120,7 @@ def pack_particles(pos: np.ndarray, dx: float, scheme, walls, grid, z_fs: float,
     ``block_pairs`` the sums drop the pairs through it (as the model does)."""
     p = np.ascontiguousarray(pos.T, dtype=float)
     vol = dx ** scheme.dim
+    dx_min = float(np.min(dx))
     table = GammaTable(scheme.kernel)
     history = []
     mov = np.ones(p.shape[1], dtype=bool) if movable is None else np.asarray(movable)
@@ -123,7 +131,7 @@ def pack_particles(pos: np.ndarray, dx: float, scheme, walls, grid, z_fs: float,
     for _ in range(iterations + 1):
         E = consistency_vectors(p, vol, scheme, walls, grid, z_fs, symmetry, table, visibility,
                                 profile if block_pairs else None)
-        history.append(float(np.abs(E[:, mov]).max() * dx) if mov.any() else 0.0)
+        history.append(float(np.abs(E[:, mov]).max() * dx_min) if mov.any() else 0.0)
         if len(history) > iterations:
             break
         step = -beta * dx * dx * E
@@ -136,7 +144,7 @@ def pack_particles(pos: np.ndarray, dx: float, scheme, walls, grid, z_fs: float,
         if walls.n:
             data = np.zeros((8, p.shape[1]))
             data[0:3] = p
-            clamp_to_walls(data, grid.cell_ids(p), grid, walls, standoff * dx, 0.5 * dx, profile=profile)
+            clamp_to_walls(data, grid.cell_ids(p), grid, walls, standoff * dx_min, 0.5 * dx_min, profile=profile)
             p = np.ascontiguousarray(data[0:3])
         if symmetry:  # last: the wall clamp near a thin stem may push across the plane
             np.maximum(np.abs(p[1]), 0.25 * dx, out=p[1])

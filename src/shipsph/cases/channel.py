@@ -28,10 +28,20 @@ from shipsph.boundaries import (
     fluid_volume,
     walls_from_mesh,
 )
-from shipsph.cases.common import G, RHO0, Fluid, build_model, support_radius, time_unit
+from shipsph.cases.common import (
+    G,
+    RHO0,
+    Fluid,
+    build_model,
+    case_layers,
+    require_commensurate,
+    support_radius,
+    time_unit,
+)
 from shipsph.config import Config, ConfigError, NumericsConfig, RunConfig, spec
 from shipsph.diagnostics import elevation
-from shipsph.geometry import channel_mesh, distance_to_mesh, fill_box_around, lattice_box
+from shipsph.diagnostics.layers import mixing_probes
+from shipsph.geometry import Layers, channel_mesh, distance_to_mesh, fill_layered_around, layered_lattice_box
 from shipsph.particles import FLUID, INFLOW, OUTFLOW
 from shipsph.physics import PressurePatch, RelaxationZone, hydrostatic_density
 from shipsph.simulation import Simulation
@@ -53,11 +63,31 @@ class Channel:
     ramp_time: float
     outflow: str = "level"
     relaxation: float = 0.0  # length of the inflow relaxation zone [m] (0: none)
+    layers: Layers | None = None  # multi-resolution lattice (None: uniform at dx)
 
 
 def whole(length: float, dx: float) -> float:
-    """A length rounded to whole particle spacings (the lattice runs on through the buffers)."""
+    """A length rounded to whole particle spacings dx (the lattice runs on through the buffers;
+    a layered lattice passes its period, which holds the fine and the coarse lattice alike)."""
     return dx * max(1, round(length / dx))
+
+
+def lattice_unit(dx: float, layers: Layers | None) -> float:
+    """The length every dimension of the fluid box must be a multiple of."""
+    return dx if layers is None else layers.period
+
+
+def layered_buffer_length(radius: float, layers: Layers) -> float:
+    """L_b of a layered channel: ``buffer_length`` at the coarse spacing, rounded up to whole
+    periods, so that the shift by L_b maps both lattices of the buffer onto themselves."""
+    return layers.period * math.ceil(buffer_length(radius, layers.dx_coarse) / layers.period - 1e-9)
+
+
+def inflow_layers(z: np.ndarray) -> np.ndarray:
+    """The lattice layer of each inflow slot, 0 at the top (heights taken in order, so a
+    layered lattice counts its fine and coarse layers alike)."""
+    levels, layer = np.unique(-np.round(z, 9), return_inverse=True)
+    return layer.astype(np.int32)
 
 
 def relaxation_length(length: float, upstream: float, unit: float, unit_name: str, ahead_of: str) -> float:
@@ -75,16 +105,18 @@ def stream_model(cfg: Config, ch: Channel, body=None):
     nc = cfg.numerics
     dim, dx = ch.dim, ch.dx
     radius = support_radius(nc, dx, dim)
-    lb = buffer_length(radius, dx)
+    layers = ch.layers
+    lb = buffer_length(radius, dx) if layers is None else layered_buffer_length(radius, layers)
+    require_commensurate(layers, length=ch.length, **({"width": ch.y_hi - ch.y_lo} if dim == 3 else {}))
     if ch.length < 2 * lb:
         raise ConfigError(f"geometry: the channel ({ch.length:g} m) must be at least two buffer lengths "
                           f"(2 x {lb:g} m) long at dx = {dx:g} m.")
     y_lo, y_hi = (ch.y_lo, ch.y_hi) if dim == 3 else (0.0, 0.0)
     movable = None
     if body is None:
-        fluid = lattice_box([0, y_lo, 0], [ch.length, y_hi, ch.depth], dx, dim)
+        fluid, spacing = layered_lattice_box([0, y_lo, 0], [ch.length, y_hi, ch.depth], layers, dx, dim)
     else:
-        fluid = fill_box_around([0, y_lo, 0], [ch.length, y_hi, ch.depth], dx, ch.depth, (body,))
+        fluid, spacing = fill_layered_around([0, y_lo, 0], [ch.length, y_hi, ch.depth], layers, dx, ch.depth, (body,))
         # packing relaxes the lattice next to the hull only: at the open ends it would push
         # particles out into the buffers, which the lattice must meet exactly
         movable = np.isfinite(distance_to_mesh(fluid, body, 2.0 * radius))
@@ -101,17 +133,17 @@ def stream_model(cfg: Config, ch: Channel, body=None):
     if ch.symmetry:
         walls = MirrorPlane(0.0).half_walls(walls, radius * (1.0 + nc.skin), scale=ch.length)
     u_ref = max(ch.speed, math.sqrt(G * ch.depth))
-    model = build_model(cfg, dim=dim, dx=dx, fluid=Fluid(fluid, ch.depth, vel, movable), tank_mesh=None, walls=walls,
+    model = build_model(cfg, dim=dim, dx=dx, fluid=Fluid(fluid, ch.depth, vel, movable, spacing), tank_mesh=None, walls=walls,
                         domain_lo=[-lb, y_lo, 0.0], domain_hi=[ch.length + lb, y_hi, ch.wall_height],
                         u_ref=u_ref, symmetry_plane=ch.symmetry and dim == 3, hull=body)
     sp, st = model.scheme, model.store
     # the buffers: the fluid lattice continued through them; outflow ids first, the inflow
     # slots last (the copies that replace converted inflow particles count on from there)
     for kind, lo in ((OUTFLOW, ch.length), (INFLOW, -lb)):
-        pos = lattice_box([lo, y_lo, 0], [lo + lb, y_hi, ch.depth], dx, dim)
+        pos, spacing = layered_lattice_box([lo, y_lo, 0], [lo + lb, y_hi, ch.depth], layers, dx, dim)
         rho = hydrostatic_density(pos[:, 2], ch.depth, G, sp.c0, sp.rho0)
-        ids = st.add(pos, [u0, 0.0, 0.0], rho, rho * dx**dim, kind=kind)
-    layer = np.rint((pos[:, 2].max() - pos[:, 2]) / dx).astype(np.int32)  # 0: the top inflow layer
+        ids = st.add(pos, [u0, 0.0, 0.0], rho, rho * spacing**dim, kind=kind)
+    layer = inflow_layers(pos[:, 2])
     level = ch.depth if ch.outflow == "level" else None
     model.openings = OpenBoundaries(Stream(ch.speed, ch.ramp_time), 0.0, ch.length, lb, ids.size, sp.rho0, sp.c0,
                                     outflow_level=level, gravity=G, first_slot=int(ids[0]), slot_layer=layer)
@@ -122,7 +154,7 @@ def stream_model(cfg: Config, ch: Channel, body=None):
     return model
 
 
-def stream_probes(ch: Channel) -> dict:
+def stream_probes(ch: Channel, model=None) -> dict:
     """fluid volume, the cumulative buffer fluxes, the mean stream velocity and the surface
     elevation (colour function) over one column per dx along the channel (3D: its middle)."""
     x_cols = np.arange(0.5 * ch.dx, ch.length, ch.dx)
@@ -141,7 +173,8 @@ def stream_probes(ch: Channel) -> dict:
         return cache["eta"]
 
     near_inflow = x_cols < ch.depth
-    return {
+    mixing = {} if ch.layers is None else mixing_probes(ch.layers, ch.dim, model.scheme.rho0, model.kernel.radius)
+    return mixing | {
         "fluid_volume": lambda m: fluid_volume(m.store),
         "volume_in": lambda m: float(m.openings.totals[0]),
         "volume_out": lambda m: float(m.openings.totals[1]),
@@ -165,17 +198,21 @@ class ChannelGeometry:
     symmetry: bool = spec(True, "3D: simulate y >= 0 with a symmetry plane at y = 0")
     outflow: str = spec("level", "outflow buffer: 'level' (pressure hydrostatic w.r.t. the still level; subcritical streams) or 'free' (velocity and density frozen)", choices=("level", "free"))
     inflow_relaxation: float = spec(1.0, "length of the inflow relaxation zone (vertical velocity damped, numerics.inflow_relaxation_rate; 0: none)", "H", ge=0.0)
+    layered: bool = spec(False, "multi-resolution at constant h (METHOD 6): particles 1.5x coarser below geometry.interface_depth; the lengths are rounded to whole 3 dx")
+    interface_depth: float = spec(0.25, "depth of the fine/coarse interface below the still level (lowered to a multiple of 3 dx above the bottom)", "H", gt=0.0)
 
 
 def _channel(cfg: Config, dim: int) -> Simulation:
     g = cfg.geometry
     H = g.depth
     dx = H / g.depth_over_dx
-    half = 0.5 * g.width * H
-    ch = Channel(dim, dx, H, whole(g.length * H, dx), 0.0 if g.symmetry else -half, half, g.wall_height * H,
+    layers = case_layers(cfg, dx, H, 0.0, H, "H")
+    half = 0.5 * g.width * H if layers is None else whole(0.5 * g.width * H, layers.period)
+    ch = Channel(dim, dx, H, whole(g.length * H, lattice_unit(dx, layers)), 0.0 if g.symmetry else -half, half, g.wall_height * H,
                  g.symmetry and dim == 3, g.froude * math.sqrt(G * H), g.ramp_time * time_unit(H), g.outflow,
-                 g.inflow_relaxation * H)
-    return Simulation(stream_model(cfg, ch), cfg, stream_probes(ch), reference={"z_still": H, "U": ch.speed})
+                 g.inflow_relaxation * H, layers)
+    model = stream_model(cfg, ch)
+    return Simulation(model, cfg, stream_probes(ch, model), reference={"z_still": H, "U": ch.speed})
 
 
 def _channel_defaults(name: str, dim: int) -> Config:
@@ -199,6 +236,8 @@ class KelvinGeometry:
     ramp_time: float = spec(1.0, "stream and patch ramped from rest over this time", "lambda/U", ge=0.0)
     lambda_over_dx: int = spec(32, "resolution: wavelength 2 pi U^2/g over dx", ge=8)
     inflow_relaxation: float = spec(1.0, "length of the inflow relaxation zone (vertical velocity damped, numerics.inflow_relaxation_rate; 0: none); at most the region upstream of the patch", "lambda", ge=0.0)
+    layered: bool = spec(False, "multi-resolution at constant h (METHOD 6): particles 1.5x coarser below geometry.interface_depth; the lengths are rounded to whole 3 dx")
+    interface_depth: float = spec(0.15, "depth of the fine/coarse interface below the still level (lowered to a multiple of 3 dx above the bottom)", "lambda", gt=0.0)
 
 
 def kelvin_wavelength(U: float, depth: float) -> float:
@@ -216,14 +255,17 @@ def _kelvin(cfg: Config, dim: int) -> Simulation:
     dx = lam / g.lambda_over_dx
     H = g.depth * lam
     x_patch = g.upstream * lam
-    ch = Channel(dim, dx, H, whole((g.upstream + g.downstream) * lam, dx), 0.0, g.half_width * lam, 2.0 * H,
+    layers = case_layers(cfg, dx, H, 0.0, lam, "lambda")
+    half = g.half_width * lam if layers is None else whole(g.half_width * lam, layers.period)
+    ch = Channel(dim, dx, H, whole((g.upstream + g.downstream) * lam, lattice_unit(dx, layers)), 0.0, half, 2.0 * H,
                  dim == 3, U, g.ramp_time * lam / U,
-                 relaxation=relaxation_length(g.inflow_relaxation, g.upstream, lam, "wavelengths", "patch"))
+                 relaxation=relaxation_length(g.inflow_relaxation, g.upstream, lam, "wavelengths", "patch"),
+                 layers=layers)
     model = stream_model(cfg, ch)
     patch = PressurePatch(g.p0 * RHO0 * G * g.b, g.b, x_patch, 0.0, H - 4 * dx, H - 2 * dx, RHO0, dim,
                           ramp_time=ch.ramp_time)
     model.forcing.append(patch)
-    probes = stream_probes(ch)
+    probes = stream_probes(ch, model)
     y_track = [0.5 * dx] if dim == 3 else [0.0]
     probes["eta_patch"] = lambda m: float(elevation(m, [x_patch], y_track, H).ravel()[0])
     reference = {"wavelength": kelvin_wavelength(U, H), "deep_wavelength": lam, "x_patch": x_patch,

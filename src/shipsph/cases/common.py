@@ -12,6 +12,7 @@ from shipsph.backend import set_threads
 from shipsph.boundaries import WallOptions, walls_from_mesh
 from shipsph.boundaries.packing import pack_particles
 from shipsph.config import Config, ConfigError
+from shipsph.geometry.lattice import Layers
 from shipsph.geometry.profile import CentrePlaneProfile
 from shipsph.kernels import make_kernel
 from shipsph.model import Model, ModelOptions
@@ -27,12 +28,14 @@ RHO0 = 1000.0
 @dataclass(frozen=True)
 class Fluid:
     """Initial fluid: positions (n, 3), velocities (n, 3) or None, still level z_fs [m];
-    movable: the particles start-up packing may move (None: all)."""
+    movable: the particles start-up packing may move (None: all); spacing: each particle's
+    lattice spacing [m] on a layered lattice (None: the case's dx), which sets its mass."""
 
     positions: np.ndarray
     z_fs: float
     velocities: np.ndarray | None = None
     movable: np.ndarray | None = None
+    spacing: np.ndarray | None = None
 
 
 def build_model(cfg: Config, *, dim: int, dx: float, fluid: Fluid, tank_mesh, domain_lo, domain_hi,
@@ -60,16 +63,17 @@ def build_model(cfg: Config, *, dim: int, dx: float, fluid: Fluid, tank_mesh, do
     profile = None
     if hull is not None and symmetry_plane:
         profile = CentrePlaneProfile.of_hull(hull, 0.25 * dx, grid.search_radius)
+    spacing = dx if fluid.spacing is None else fluid.spacing
     if cfg.startup.pack_iterations and walls is not None:
         walls.sort_into(grid)
-        pos, _ = pack_particles(pos, dx, scheme, walls, grid, fluid.z_fs, symmetry=symmetry_plane,
+        pos, _ = pack_particles(pos, spacing, scheme, walls, grid, fluid.z_fs, symmetry=symmetry_plane,
                                 iterations=cfg.startup.pack_iterations, visibility=vis, movable=fluid.movable,
                                 profile=profile, block_pairs=nc.centre_plane_blocking,
                                 jitter=cfg.startup.pack_jitter)
     rho = hydrostatic_density(pos[:, 2], fluid.z_fs, G, c0, RHO0)
     store = ParticleStore(len(pos))
     vel = 0.0 if fluid.velocities is None else fluid.velocities
-    store.add(pos, vel, rho, rho * dx**dim)
+    store.add(pos, vel, rho, rho * spacing**dim)
     su = cfg.startup
     options = ModelOptions(dx=dx, cfl=nc.cfl, skin=nc.skin, clamp=nc.clamp, clamp_distance=nc.clamp_distance,
                            ramp_time=su.ramp_time, damping_time=su.damping_time, damping_rate=su.damping_rate,
@@ -96,3 +100,27 @@ def hydrostatic_error(model, z_fs: float, depth: float) -> tuple[float, float]:
 
 def time_unit(length: float) -> float:
     return math.sqrt(length / G)
+
+
+def case_layers(cfg: Config, dx: float, z_surface: float, z_bottom: float, unit: float, unit_name: str) -> Layers | None:
+    """The layered lattice ``geometry.layered`` asks for (None: uniform): the interface
+    ``geometry.interface_depth`` [unit] below the still level, lowered onto the period grid,
+    the spacings in ``numerics.layer_ratio``."""
+    g = cfg.geometry
+    if not g.layered:
+        return None
+    try:
+        return Layers.below_surface(dx, z_surface, z_bottom, g.interface_depth * unit, cfg.numerics.layer_ratio)
+    except ValueError as exc:
+        raise ConfigError(f"geometry.interface_depth = {g.interface_depth:g} {unit_name}: {exc}; "
+                          "choose a shallower interface or a finer resolution.") from None
+
+
+def require_commensurate(layers: Layers | None, **lengths: float) -> None:
+    """Each named geometry length [m] must hold both lattices of ``layers`` exactly."""
+    if layers is None:
+        return
+    for key, value in lengths.items():
+        if not layers.commensurate(value):
+            raise ConfigError(f"geometry.{key}: {value:g} m is not a multiple of {layers.period:g} m, "
+                              "the period at which the fine and coarse lattices of geometry.layered meet (numerics.layer_ratio).")

@@ -16,8 +16,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from shipsph.cases.channel import Channel, relaxation_length, stream_model, stream_probes, whole
-from shipsph.cases.common import G, RHO0
+from shipsph.cases.channel import Channel, lattice_unit, relaxation_length, stream_model, stream_probes, whole
+from shipsph.cases.common import G, RHO0, case_layers
 from shipsph.cases.hulls import HullShape, hull_probes, placed_hull, scaled_hull
 from shipsph.config import Config, NumericsConfig, RunConfig, StartupConfig, spec
 from shipsph.geometry import particulars
@@ -34,6 +34,8 @@ class TowingGeometry(HullShape):
     ramp_time: float = spec(0.5, "stream ramped from rest over this time", "L/U", ge=0.0)
     draft_over_dx: int = spec(4, "resolution T/dx", ge=2)
     inflow_relaxation: float = spec(0.2, "length of the inflow relaxation zone (vertical velocity damped, numerics.inflow_relaxation_rate; 0: none); at most the region upstream of the bow", "L", ge=0.0)
+    layered: bool = spec(False, "multi-resolution at constant h (METHOD 6, seed Ship3): particles 1.5x coarser below geometry.interface_depth; the tank's lengths are rounded to whole 3 dx")
+    interface_depth: float = spec(0.25, "depth of the fine/coarse interface below the still level, the seed's 0.25 T (lowered to a multiple of 3 dx above the bottom)", "T", gt=0.0)
 
 
 def build_towing(cfg: Config) -> Simulation:
@@ -44,16 +46,17 @@ def build_towing(cfg: Config) -> Simulation:
     U = g.froude * math.sqrt(G * L)
     H = whole(g.depth * L, dx)
     x_centre = whole(g.upstream * L, dx) + 0.5 * L
-    length = whole((g.upstream + 1.0 + g.downstream) * L, dx)
-    half = whole(g.half_width * L, dx)
+    layers = case_layers(cfg, dx, H, 0.0, T, "T")
+    length = whole((g.upstream + 1.0 + g.downstream) * L, lattice_unit(dx, layers))
+    half = whole(g.half_width * L, lattice_unit(dx, layers))
     hull = placed_hull(mesh, name, T, H, x_centre, [0.0, -half, 0.0], [length, half, np.inf], dx)
     wall_height = max(float(hull.bounds[1][2]), H + 0.25 * L)
     ch = Channel(3, dx, H, length, 0.0, half, wall_height, True, U, g.ramp_time * L / U,
-                 relaxation=relaxation_length(g.inflow_relaxation, g.upstream, L, "L", "bow"))
+                 relaxation=relaxation_length(g.inflow_relaxation, g.upstream, L, "L", "bow"), layers=layers)
     model = stream_model(cfg, ch, body=hull)
     p = particulars(hull, T, baseline=H - T)
     wetted = 0.5 * p.wetted_surface  # the simulated half
-    probes = stream_probes(ch)
+    probes = stream_probes(ch, model)
     hull_cols, force = hull_probes(hull, RHO0 * G * 0.5 * p.volume)
     probes.update(hull_cols)
     probes["c_total"] = lambda m: force(m, 0) / (0.5 * RHO0 * U**2 * wetted)

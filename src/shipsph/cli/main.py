@@ -151,12 +151,27 @@ def _run(args) -> int:
 
 def _check(args) -> int:
     from shipsph import cases
-    from shipsph.backend import get_threads
-    from shipsph.physics import time_step
-    from shipsph.simulation.cost import step_seconds
 
     cfg = cases.load_config(args.case, args.set)
-    sim = cases.build(cfg)
+    report = {"case": cfg.case, **_size_and_cost(cases.build(cfg), cfg)}
+    if hasattr(cfg.geometry, "layered"):  # the same case on the other lattice, unpacked (the counts do not depend on it)
+        flip = "false" if cfg.geometry.layered else "true"
+        other = cases.load_config(args.case, args.set + [f"geometry.layered={flip}", "startup.pack_iterations=0"])
+        key = "uniform" if cfg.geometry.layered else "layered"
+        try:
+            report[key] = _size_and_cost(cases.build(other), other)
+        except ConfigError as exc:
+            report[key] = {"error": str(exc)}
+    report["config_sha256"] = cfg.digest()
+    print(json.dumps(report, indent=1))
+    return 0
+
+
+def _size_and_cost(sim, cfg) -> dict:
+    from shipsph.backend import get_threads
+    from shipsph.physics import time_step
+    from shipsph.simulation.cost import coarse_particles, step_seconds
+
     m = sim.model
     dt = time_step(m.kernel.h_ref, m.scheme.c0, cfg.numerics.cfl, m.scheme.alpha, m.scheme.dim, None)
     steps = math.ceil(cfg.run.t_end / dt)
@@ -164,13 +179,12 @@ def _check(args) -> int:
     # particle store, work arrays, the float32 block and RK4 buffers (424 + 60 B/particle in 3D) + walls
     mem = m.store.n * 484 + sum(a.nbytes for a in (w.pos, w.normal, w.area, w.vel, w.corners, w.size))
     step_s = step_seconds(m, get_threads())  # per-particle costs of a reference machine (simulation/cost.py)
-    est = steps * step_s
-    print(json.dumps({
-        "case": cfg.case, "particles": m.store.n, "wall_elements": m.walls.n,
-        "memory_MB": round(mem / 2**20, 2), "dt_s": dt, "steps": steps, "step_s": float(f"{step_s:.4g}"),
-        "estimated_run_time_s": round(est, 1), "config_sha256": cfg.digest(),
-    }, indent=1))
-    return 0
+    out = {"particles": m.store.n}
+    if getattr(cfg.geometry, "layered", False):
+        out["coarse_particles"] = int(coarse_particles(m).sum())
+    out.update({"wall_elements": m.walls.n, "memory_MB": round(mem / 2**20, 2), "dt_s": dt, "steps": steps,
+                "step_s": float(f"{step_s:.4g}"), "estimated_run_time_s": round(steps * step_s, 1)})
+    return out
 
 
 def _cases(args) -> int:

@@ -50,3 +50,16 @@ def fill_box_around(lo, hi, dx: float, z_fs: float, solids: tuple[TriangleMesh, 
             d_min = clearance * dx * (1.0 - 1e-6)
             keep &= ~(distance_to_mesh(pts, mesh, clearance * dx) < d_min)
     return pts[keep]
+
+
+def fill_layered_around(lo, hi, layers, dx: float, z_fs: float, solids: tuple[TriangleMesh, ...] = (),
+                        clearance: float = 0.0):
+    """``fill_box_around`` for a layered lattice (``layers``, geometry.lattice.Layers; None:
+    uniform at dx): (points (n, 3), spacing per point, or the float dx when uniform)."""
+    if layers is None:
+        return fill_box_around(lo, hi, dx, z_fs, solids, clearance), dx
+    z_i = layers.z_interface
+    coarse = fill_box_around(lo, [hi[0], hi[1], z_i], layers.dx_coarse, z_i, solids, clearance)
+    fine = fill_box_around([lo[0], lo[1], z_i], hi, layers.dx, z_fs, solids, clearance)
+    spacing = np.concatenate([np.full(len(coarse), layers.dx_coarse), np.full(len(fine), layers.dx)])
+    return np.concatenate([coarse, fine]), spacing

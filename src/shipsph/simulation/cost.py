@@ -3,13 +3,14 @@ reference machine (``benchmarks/calibrate_cost.py`` re-measures them).
 
 One RK stage costs, per thread,
 
-    t_stage = N_targets c_fluid + N_near c_wall + N c_rest
+    t_stage = (N_fine + k_coarse N_coarse) c_fluid + N_near c_wall + N c_rest
 
 with N_near the particles in cells within the scan reach of a cell holding wall elements
 (the wall terms' work sits there), c_fluid the two fluid passes per particle, c_wall the wall
 terms per near-wall particle and c_rest everything else a step does (RK4 block operations,
 EOS, the cell list, the clamp), per particle. A step is four stages; threads divide it with
-the measured parallel efficiency.
+the measured parallel efficiency. On a layered lattice (METHOD 6) a coarse target has 1.5^d
+fewer candidates in its scan window and costs k_coarse of a fine one (measured).
 """
 
 from __future__ import annotations
@@ -28,6 +29,8 @@ COSTS = {
     (2, "mixed"): {"fluid": 1.5e-6, "wall": 1.8e-6, "rest": 0.16e-6},
     (2, "double"): {"fluid": 2.1e-6, "wall": 1.8e-6, "rest": 0.16e-6},
 }
+#: fluid passes of a coarse target over a fine one (a layered lattice, 1.5x coarser), by dimension
+COARSE_FLUID = {3: 0.35, 2: 0.6}
 #: speed-up per added thread: 2 threads ran 1.41-1.52x faster than one on that (shared) host
 #: (session 6, on an idle Xeon: 1.9x); a machine of its own does better than this estimate
 PARALLEL_EFFICIENCY = 0.5
@@ -58,11 +61,21 @@ def near_wall_count(model) -> int:
     return int(mark[p[2], p[1], p[0]].sum())
 
 
+def coarse_particles(model) -> np.ndarray:
+    """Particles of a coarse layer: volume m/rho0 above dx^d 1.5^(d/2), the geometric mean of
+    the two layers' volumes (none on a uniform lattice)."""
+    dim = model.scheme.dim
+    return model.store["m"] / model.scheme.rho0 > model.options.dx**dim * 1.5 ** (0.5 * dim)
+
+
 def step_seconds(model, threads: int) -> float:
     """Estimated wall seconds per time step of ``model`` on ``threads`` threads."""
     c = COSTS[model.scheme.dim, model.options.precision]
     n = model.store.n
-    targets = int(np.count_nonzero(model.store.kinds == FLUID))
+    dim = model.scheme.dim
+    fluid = model.store.kinds == FLUID
+    coarse = int(np.count_nonzero(fluid & coarse_particles(model)))
+    targets = int(np.count_nonzero(fluid)) - coarse + COARSE_FLUID[dim] * coarse
     stage = targets * c["fluid"] + near_wall_count(model) * c["wall"] + n * c["rest"]
     speedup = 1.0 + (max(threads, 1) - 1) * PARALLEL_EFFICIENCY
     return 4.0 * stage / speedup
