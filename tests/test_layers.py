@@ -71,9 +71,11 @@ def test_layered_tank_masses_volume_and_counts():
     assert sim.row()["coarse_above"] == 0 and sim.row()["fine_below"] == 0
 
 
-def test_layered_geometry_mistakes_name_the_key():
-    with pytest.raises(ConfigError, match="geometry.length"):
-        build("hydrostatic3d", QUICK + ["geometry.depth_over_dx=10", "geometry.layered=true"])
+def test_layered_tank_is_rounded_to_whole_periods_and_mistakes_name_the_key():
+    m = build("hydrostatic3d", QUICK + ["geometry.depth_over_dx=10", "geometry.layered=true"]).model
+    x = m.store["x"]  # 1 m is 3.33 periods of 0.3 m: the tank is 0.9 m long, both lattices fit
+    assert x.max() + x.min() == pytest.approx(0.9)
+    assert np.sum(m.store["m"] / m.store["rho"]) == pytest.approx(0.9 * 0.9 * 1.0, rel=1e-12)
     with pytest.raises(ConfigError, match="geometry.interface_depth"):
         build("hydrostatic3d", QUICK + ["geometry.depth_over_dx=12", "geometry.layered=true",
                                         "geometry.interface_depth=0.9"])
@@ -157,3 +159,41 @@ def test_cost_weighs_coarse_targets_and_check_reports_both_lattices(capsys):
     out = json.loads(capsys.readouterr().out)
     assert out["particles"] == 12**3 and out["layered"]["particles"] == m.store.n
     assert math.isfinite(out["layered"]["estimated_run_time_s"])
+
+
+def test_operators_see_no_interface_in_a_layered_tank():
+    """Every operator weighs neighbours by V_j (METHOD 6): on a layered tank at rest the
+    free-surface detection, the colour function and eta, and the renormalised curl give
+    what they give on the uniform lattice."""
+    from shipsph.diagnostics import colour, elevation, free_surface, vorticity
+
+    zz = np.linspace(0.1, 0.9, 33)
+    probe = np.stack([np.full_like(zz, 0.5), np.full_like(zz, 0.5), zz])
+    colours = {}
+    for layered in (False, True):
+        m = build("hydrostatic3d", QUICK + ["geometry.depth_over_dx=12", f"geometry.layered={str(layered).lower()}"]).model
+        st, dx = m.store, m.options.dx
+        flag, lam, _ = free_surface(m)
+        top = st["z"] > 1.0 - dx
+        assert np.array_equal(flag, top), layered  # the top layer, and nothing at the interface
+        interface = np.abs(st["z"] - 0.75) < 1.5 * dx
+        assert lam[interface].min() > 0.9
+        eta = elevation(m, np.linspace(0.1, 0.9, 5), np.linspace(0.1, 0.9, 5), 1.0)
+        assert np.nanmax(np.abs(eta)) < 0.05 * dx
+        colours[layered] = colour(m, probe)
+        omega = 0.3  # rigid rotation about the vertical: the renormalised curl is exact for it
+        st.data[3, :st.n] = -omega * (st["y"] - 0.5)
+        st.data[4, :st.n] = omega * (st["x"] - 0.5)
+        w = vorticity(m)
+        assert np.abs(w[2] - 2 * omega).max() < 1e-12 and np.abs(w[:2]).max() < 1e-12
+    assert np.abs(colours[True] - colours[False]).max() < 0.03  # measured 0.015
+
+
+def test_hull_force_at_rest_is_the_same_on_a_layered_lattice():
+    """The wall pressure (a V_j-weighted interpolation) and the hull force: a Wigley piercing
+    the interface (T/dx = 2, interface 0.25 T below the still level, lowered to 1.5 T)."""
+    sets = QUICK[:1] + ["geometry.draft_over_dx=2", "geometry.downstream=0.1875", "geometry.half_width=0.28125"]
+    rows = [build("towing", sets + [f"geometry.layered={v}"]).row() for v in ("false", "true")]
+    assert rows[0]["fz_over_buoyancy"] == pytest.approx(1.0, abs=2e-3)
+    assert rows[1]["fz_over_buoyancy"] == pytest.approx(rows[0]["fz_over_buoyancy"], abs=1e-3)  # measured 2e-5
+    assert rows[1]["inside_hull"] == 0

@@ -34,9 +34,11 @@ from shipsph.cases.common import (
     Fluid,
     build_model,
     case_layers,
+    lattice_unit,
     require_commensurate,
     support_radius,
     time_unit,
+    whole,
 )
 from shipsph.config import Config, ConfigError, NumericsConfig, RunConfig, spec
 from shipsph.diagnostics import elevation
@@ -64,17 +66,6 @@ class Channel:
     outflow: str = "level"
     relaxation: float = 0.0  # length of the inflow relaxation zone [m] (0: none)
     layers: Layers | None = None  # multi-resolution lattice (None: uniform at dx)
-
-
-def whole(length: float, dx: float) -> float:
-    """A length rounded to whole particle spacings dx (the lattice runs on through the buffers;
-    a layered lattice passes its period, which holds the fine and the coarse lattice alike)."""
-    return dx * max(1, round(length / dx))
-
-
-def lattice_unit(dx: float, layers: Layers | None) -> float:
-    """The length every dimension of the fluid box must be a multiple of."""
-    return dx if layers is None else layers.period
 
 
 def layered_buffer_length(radius: float, layers: Layers) -> float:

@@ -102,6 +102,17 @@ def time_unit(length: float) -> float:
     return math.sqrt(length / G)
 
 
+def whole(length: float, dx: float) -> float:
+    """A length rounded to whole particle spacings dx (the lattice runs on through the buffers;
+    a layered lattice passes its period, which holds the fine and the coarse lattice alike)."""
+    return dx * max(1, round(length / dx))
+
+
+def lattice_unit(dx: float, layers: Layers | None) -> float:
+    """The length every dimension of the fluid box must be a multiple of."""
+    return dx if layers is None else layers.period
+
+
 def case_layers(cfg: Config, dx: float, z_surface: float, z_bottom: float, unit: float, unit_name: str) -> Layers | None:
     """The layered lattice ``geometry.layered`` asks for (None: uniform): the interface
     ``geometry.interface_depth`` [unit] below the still level, lowered onto the period grid,

@@ -7,7 +7,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from shipsph.cases.common import G, Fluid, build_model, case_layers, hydrostatic_error, require_commensurate, time_unit
+from shipsph.cases.common import G, Fluid, build_model, case_layers, hydrostatic_error, time_unit, whole
 from shipsph.config import Config, ConfigError, NumericsConfig, RunConfig, StartupConfig, spec
 from shipsph.diagnostics import centre_of_mass, column_top
 from shipsph.diagnostics.layers import mixing_probes
@@ -22,7 +22,7 @@ class TankGeometry:
     width: float = spec(1.0, "tank width (y, 3D only)", "m", gt=0.0)
     wall_height: float = spec(1.5, "wall height", "m", gt=0.0)
     depth_over_dx: int = spec(20, "resolution H/dx", ge=4)
-    layered: bool = spec(False, "multi-resolution at constant h (METHOD 6): particles 1.5x coarser below geometry.interface_depth")
+    layered: bool = spec(False, "multi-resolution at constant h (METHOD 6): particles 1.5x coarser below geometry.interface_depth; the tank's length and width are rounded to whole 3 dx")
     interface_depth: float = spec(0.25, "depth of the fine/coarse interface below the still level (lowered to a multiple of 3 dx above the bottom)", "H", gt=0.0)
 
 
@@ -31,21 +31,22 @@ def _tank(cfg: Config, dim: int) -> Simulation:
     dx = g.depth / g.depth_over_dx
     if g.wall_height < g.depth:
         raise ConfigError(f"geometry.wall_height = {g.wall_height}: must be >= geometry.depth = {g.depth} m.")
+    layers = case_layers(cfg, dx, g.depth, 0.0, g.depth, "H")
+    # a layered tank holds both lattices exactly: its length and width in whole periods
+    L, W = (g.length, g.width) if layers is None else (whole(g.length, layers.period), whole(g.width, layers.period))
     for name in ("length", "width") if dim == 3 else ("length",):
         if getattr(g, name) < 2 * dx:
             raise ConfigError(f"geometry.{name} = {getattr(g, name)} m is smaller than two particle spacings ({2*dx:g} m).")
-    hi = [g.length, g.width if dim == 3 else 0.0, g.depth]
-    layers = case_layers(cfg, dx, g.depth, 0.0, g.depth, "H")
-    require_commensurate(layers, length=g.length, **({"width": g.width} if dim == 3 else {}))
+    hi = [L, W if dim == 3 else 0.0, g.depth]
     pos, spacing = layered_lattice_box([0, 0, 0], hi, layers, dx, dim)
-    mesh = rectangle_tank(g.length, g.wall_height) if dim == 2 else box_tank_quads(g.length, g.width, g.wall_height, 0.5 * dx)
-    top = [g.length, g.width if dim == 3 else 0.0, g.wall_height]
+    mesh = rectangle_tank(L, g.wall_height) if dim == 2 else box_tank_quads(L, W, g.wall_height, 0.5 * dx)
+    top = [L, W if dim == 3 else 0.0, g.wall_height]
     model = build_model(cfg, dim=dim, dx=dx, fluid=Fluid(pos, g.depth, spacing=spacing), tank_mesh=mesh,
                         domain_lo=[0, 0, 0], domain_hi=top, u_ref=math.sqrt(G * g.depth))
     probes = {
         "p_err_rms": lambda m: hydrostatic_error(m, g.depth, g.depth)[0],
         "p_err_max": lambda m: hydrostatic_error(m, g.depth, g.depth)[1],
-        "surface_z": lambda m: column_top(m.store, 0.25 * g.length, 0.75 * g.length, dx),
+        "surface_z": lambda m: column_top(m.store, 0.25 * L, 0.75 * L, dx),
     }
     if layers is not None:
         probes.update(mixing_probes(layers, dim, model.scheme.rho0, model.kernel.radius))

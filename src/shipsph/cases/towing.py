@@ -16,8 +16,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from shipsph.cases.channel import Channel, lattice_unit, relaxation_length, stream_model, stream_probes, whole
-from shipsph.cases.common import G, RHO0, case_layers
+from shipsph.cases.channel import Channel, relaxation_length, stream_model, stream_probes
+from shipsph.cases.common import G, RHO0, case_layers, lattice_unit, whole
 from shipsph.cases.hulls import HullShape, hull_probes, placed_hull, scaled_hull
 from shipsph.config import Config, NumericsConfig, RunConfig, StartupConfig, spec
 from shipsph.geometry import particulars
