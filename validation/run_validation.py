@@ -3,7 +3,8 @@
     python validation/run_validation.py NAME [--out validation/results] [--set KEY=VALUE ...]
 
 NAME: hydrostatic2d-20, hydrostatic2d-40, hydrostatic2d-20-seed (gamma off), hydrostatic3d-15,
-hydrostatic3d-15-seed, hydrostatic{2d-20,2d-40,3d-15,3d-20}-{packed,jittered}, dambreak2d-20, dambreak2d-40, standingwave2d-40, standingwave2d-80,
+hydrostatic3d-15-seed, hydrostatic{2d-20,2d-40,3d-15,3d-20}-{packed,jittered}, hydrostatic3d-{12,15,24}-layered[-43],
+hydrostatic3d-10-h0.89, hydrostatic3d-12-h1.0, dambreak2d-20, dambreak2d-40, standingwave2d-40, standingwave2d-80,
 lobovsky2d-40, dambreak3d-20. Each writes NAME.json (metrics, cost) and figures;
 validation/README.md quotes them. The same evaluation functions are used by the tests.
 """
@@ -59,10 +60,12 @@ RUNS = {
                                                    "geometry.interface_depth=0.5"]),
     "hydrostatic3d-24-layered-43": ("hydrostatic3d", ["geometry.depth_over_dx=24", "geometry.layered=true",
                                                       "geometry.interface_depth=0.5", "numerics.layer_ratio=4:3"]),
+    "hydrostatic3d-12-layered": ("hydrostatic3d", ["geometry.depth_over_dx=12", "geometry.layered=true"]),
+    "hydrostatic3d-12-layered-43": ("hydrostatic3d", ["geometry.depth_over_dx=12", "geometry.layered=true",
+                                                      "numerics.layer_ratio=4:3"]),
     # the coarse layers alone: uniform lattices at the coarse layers' h/dx (0.89, 1.0), the same h
-    "hydrostatic3d-16-h0.89": ("hydrostatic3d", ["geometry.depth_over_dx=16", "numerics.h_over_dx=0.8867"]),
-    "hydrostatic3d-18-h1.0": ("hydrostatic3d", ["geometry.depth_over_dx=18", "numerics.h_over_dx=1.0"]),
-    "hydrostatic3d-24-jittered": ("hydrostatic3d", ["geometry.depth_over_dx=24"]),
+    "hydrostatic3d-10-h0.89": ("hydrostatic3d", ["geometry.depth_over_dx=10", "numerics.h_over_dx=0.88667"]),
+    "hydrostatic3d-12-h1.0": ("hydrostatic3d", ["geometry.depth_over_dx=12", "numerics.h_over_dx=1.0"]),
     "dambreak2d-20": ("dambreak2d", ["geometry.a_over_dx=20"]),
     "dambreak2d-40": ("dambreak2d", ["geometry.a_over_dx=40"]),
     "dambreak2d-80": ("dambreak2d", ["geometry.a_over_dx=80"]),
