@@ -47,7 +47,7 @@ def compare(uniform: Path, layered: Path) -> dict:
     cu, cl = (xu >= x0 - 1e-9) & (xu <= x1 + 1e-9), (xl >= x0 - 1e-9) & (xl <= x1 + 1e-9)
     if cu.sum() != cl.sum() or not np.allclose(xu[cu], xl[cl]):
         raise SystemExit("the two runs do not share an x grid (different dx?)")
-    cuts_y = ref.get("cuts_y") or [float(yu[0]), float(yu[len(yu) // 4]), float(yu[len(yu) // 2])]
+    cuts_y = ref.get("cuts_y") or sorted({float(yu[0]), float(yu[len(yu) // 4]), float(yu[len(yu) // 2])})
     out = {"uniform": str(uniform), "layered": str(layered), "cuts": []}
     for y in cuts_y:
         a = wave_cut(xu, yu, eu, y)[cu]
