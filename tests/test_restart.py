@@ -122,3 +122,21 @@ def test_bad_checkpoints_are_refused_with_the_reason(tmp_path):
     from shipsph.io import newest_valid_checkpoint
 
     assert newest_valid_checkpoint(tmp_path / "a" / "checkpoints") == good
+
+
+def test_resume_notes_changed_numerics_but_not_a_changed_thread_count(reference, tmp_path):
+    """A changed thread count resumes to the same answer (every sum runs in the (cell, id)
+    order), so only a change that alters the arithmetic gets the note."""
+    import shutil
+
+    for key, note in (("numerics.threads=1", False), ("numerics.cfl=1.4", True)):
+        out = tmp_path / key
+        shutil.copytree(reference, out)
+        ckpts = list_checkpoints(out / "checkpoints")
+        for later in ckpts[1:]:
+            later.unlink()
+        res = subprocess.run(_cmd("--out", str(out), "--resume", "auto", "--set", key), capture_output=True, text=True)
+        assert res.returncode == 0, res.stderr
+        assert ("changed numerics" in res.stderr) is note, res.stderr
+        if not note:
+            same_outputs(reference, out)

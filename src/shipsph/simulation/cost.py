@@ -29,8 +29,12 @@ COSTS = {
     (2, "mixed"): {"fluid": 1.5e-6, "wall": 1.8e-6, "rest": 0.16e-6},
     (2, "double"): {"fluid": 2.1e-6, "wall": 1.8e-6, "rest": 0.16e-6},
 }
-#: fluid passes of a coarse target over a fine one (a layered lattice, 1.5x coarser), by dimension
-COARSE_FLUID = {3: 0.35, 2: 0.6}
+#: the fluid passes of a coarse target over a fine one's (a 3:2 layered lattice), by dimension:
+#: measured 0.70 by benchmarks/calibrate_cost.py on the Wigley towing case at T/dx = 3 (session 9,
+#: same CPU), far from the 0.30 that 3.4x fewer candidates would give: a target's fixed costs
+#: (its 25 cell strips per pass, their float32 partial sums) do not shrink with the candidates;
+#: 2D assumed alike (not measured)
+COARSE_FLUID = {3: 0.70, 2: 0.70}
 #: speed-up per added thread: 2 threads ran 1.41-1.52x faster than one on that (shared) host
 #: (session 6, on an idle Xeon: 1.9x); a machine of its own does better than this estimate
 PARALLEL_EFFICIENCY = 0.5

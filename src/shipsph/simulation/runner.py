@@ -431,7 +431,9 @@ def _changed_numerics(toml_text: str, cfg) -> str:
     except tomllib.TOMLDecodeError:
         return ""
     new = cfg.to_dict()["numerics"]
-    return ", ".join(f"{k}: {old[k]!r} -> {v!r}" for k, v in new.items() if k in old and old[k] != v)
+    # the thread count never changes the answer (every sum runs in the (cell, id) order; tests/test_mpi.py)
+    return ", ".join(f"{k}: {old[k]!r} -> {v!r}" for k, v in new.items()
+                     if k in old and old[k] != v and k != "threads")
 
 
 def _threads() -> int:
