@@ -56,10 +56,6 @@ class Layers:
                              f"({period:g} m) of water above the bottom")
         return cls(dx, z_bottom + levels * period, ratio)
 
-    def spacing(self, z: np.ndarray) -> np.ndarray:
-        """The lattice spacing [m] of particles at heights ``z`` (the layer they started in)."""
-        return np.where(np.asarray(z) >= self.z_interface, self.dx, self.dx_coarse)
-
     def is_coarse(self, volume: np.ndarray, dim: int) -> np.ndarray:
         """Which particles of volume m/rho0 [m^3, m^2 in 2D] are coarse: above the geometric
         mean of the two layers' volumes (they differ by (p/q)^dim, the density by ~1 %)."""
@@ -67,9 +63,6 @@ class Layers:
 
     def commensurate(self, length: float) -> bool:
         return abs(length / self.period - round(length / self.period)) < 1e-6
-
-    def describe(self) -> dict:
-        return {"z_interface": self.z_interface, "dx_fine": self.dx, "dx_coarse": self.dx_coarse, "ratio": self.ratio}
 
 
 def layered_lattice_box(lo, hi, layers: Layers | None, dx: float, dim: int) -> tuple[np.ndarray, np.ndarray | float]:
