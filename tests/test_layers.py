@@ -15,6 +15,7 @@ from shipsph.cli.main import main
 from shipsph.config import ConfigError
 from shipsph.diagnostics.layers import layer_mixing, mixing_probes
 from shipsph.geometry import Layers, layered_lattice_box
+from shipsph.geometry.lattice import is_coarse
 from shipsph.particles import FLUID, INFLOW, ParticleStore
 from shipsph.simulation.cost import COARSE_FLUID, COSTS, coarse_particles, near_wall_count, step_seconds
 
@@ -50,7 +51,7 @@ def test_layered_lattice_tiles_the_box_with_the_volumes_of_its_layers(ratio):
     for s in (lay.dx, lay.dx_coarse):
         sel = spacing == s
         assert pts[sel, 0].min() == pytest.approx(0.5 * s) and pts[sel, 0].max() == pytest.approx(L - 0.5 * s)
-    assert lay.is_coarse(spacing**3, 3).tolist() == (~fine).tolist()
+    assert is_coarse(spacing**3, lay.dx, 3).tolist() == (~fine).tolist()
 
 
 def test_layered_tank_masses_volume_and_counts():

@@ -35,7 +35,6 @@ from shipsph.cases.common import (
     build_model,
     case_layers,
     lattice_unit,
-    require_commensurate,
     support_radius,
     time_unit,
     whole,
@@ -98,7 +97,8 @@ def stream_model(cfg: Config, ch: Channel, body=None):
     radius = support_radius(nc, dx, dim)
     layers = ch.layers
     lb = buffer_length(radius, dx) if layers is None else layered_buffer_length(radius, layers)
-    require_commensurate(layers, length=ch.length, **({"width": ch.y_hi - ch.y_lo} if dim == 3 else {}))
+    if layers is not None and not all(layers.commensurate(v) for v in (ch.length, ch.y_hi - ch.y_lo)):
+        raise ValueError("a layered channel's length and width must be whole periods (the cases round them)")
     if ch.length < 2 * lb:
         raise ConfigError(f"geometry: the channel ({ch.length:g} m) must be at least two buffer lengths "
                           f"(2 x {lb:g} m) long at dx = {dx:g} m.")
@@ -145,7 +145,7 @@ def stream_model(cfg: Config, ch: Channel, body=None):
     return model
 
 
-def stream_probes(ch: Channel, model=None) -> dict:
+def stream_probes(ch: Channel, model) -> dict:
     """fluid volume, the cumulative buffer fluxes, the mean stream velocity and the surface
     elevation (colour function) over one column per dx along the channel (3D: its middle)."""
     x_cols = np.arange(0.5 * ch.dx, ch.length, ch.dx)

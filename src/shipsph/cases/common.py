@@ -125,13 +125,3 @@ def case_layers(cfg: Config, dx: float, z_surface: float, z_bottom: float, unit:
     except ValueError as exc:
         raise ConfigError(f"geometry.interface_depth = {g.interface_depth:g} {unit_name}: {exc}; "
                           "choose a shallower interface or a finer resolution.") from None
-
-
-def require_commensurate(layers: Layers | None, **lengths: float) -> None:
-    """Each named geometry length [m] must hold both lattices of ``layers`` exactly."""
-    if layers is None:
-        return
-    for key, value in lengths.items():
-        if not layers.commensurate(value):
-            raise ConfigError(f"geometry.{key}: {value:g} m is not a multiple of {layers.period:g} m, "
-                              "the period at which the fine and coarse lattices of geometry.layered meet (numerics.layer_ratio).")

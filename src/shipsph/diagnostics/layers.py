@@ -9,13 +9,14 @@ import sys
 
 import numpy as np
 
+from shipsph.geometry.lattice import is_coarse
 from shipsph.particles import FLUID
 
 
 def layer_mixing(store, layers, dim: int, rho0: float, radius: float) -> tuple[int, int]:
     """(coarse fluid particles above the interface, fine ones more than ``radius`` [m] below it)."""
     fluid = store.kinds == FLUID
-    coarse = layers.is_coarse(store["m"] / rho0, dim)
+    coarse = is_coarse(store["m"] / rho0, layers.dx, dim)
     z = store["z"]
     above = int(np.count_nonzero(fluid & coarse & (z > layers.z_interface)))
     below = int(np.count_nonzero(fluid & ~coarse & (z < layers.z_interface - radius)))

@@ -56,13 +56,17 @@ class Layers:
                              f"({period:g} m) of water above the bottom")
         return cls(dx, z_bottom + levels * period, ratio)
 
-    def is_coarse(self, volume: np.ndarray, dim: int) -> np.ndarray:
-        """Which particles of volume m/rho0 [m^3, m^2 in 2D] are coarse: above the geometric
-        mean of the two layers' volumes (they differ by (p/q)^dim, the density by ~1 %)."""
-        return np.asarray(volume) > (self.dx * self.dx_coarse) ** (0.5 * dim)
-
     def commensurate(self, length: float) -> bool:
         return abs(length / self.period - round(length / self.period)) < 1e-6
+
+
+def is_coarse(volume: np.ndarray, dx: float, dim: int) -> np.ndarray:
+    """Which particles of volume m/rho0 [m^3, m^2 in 2D] belong to a coarse layer of a lattice
+    whose fine spacing is dx, for any ratio of LAYER_RATIOS: above the geometric mean of dx^d and
+    the smallest coarse volume (the volumes differ by (p/q)^d, the densities by ~1 %). The layer
+    is carried by the mass alone, so this needs no other state (docs/design-notes.md)."""
+    smallest = min(p / q for p, q in LAYER_RATIOS.values())
+    return np.asarray(volume) > dx**dim * smallest ** (0.5 * dim)
 
 
 def layered_lattice_box(lo, hi, layers: Layers | None, dx: float, dim: int) -> tuple[np.ndarray, np.ndarray | float]:

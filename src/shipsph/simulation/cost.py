@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from shipsph.geometry.lattice import is_coarse
 from shipsph.particles import FLUID
 
 #: seconds per particle and RK stage on one thread, by (dimension, precision): measured on the
@@ -66,10 +67,8 @@ def near_wall_count(model) -> int:
 
 
 def coarse_particles(model) -> np.ndarray:
-    """Particles of a coarse layer: volume m/rho0 above dx^d 1.5^(d/2), the geometric mean of
-    the two layers' volumes (none on a uniform lattice)."""
-    dim = model.scheme.dim
-    return model.store["m"] / model.scheme.rho0 > model.options.dx**dim * 1.5 ** (0.5 * dim)
+    """Particles of a coarse layer (``geometry.lattice.is_coarse``; none on a uniform lattice)."""
+    return is_coarse(model.store["m"] / model.scheme.rho0, model.options.dx, model.scheme.dim)
 
 
 def step_seconds(model, threads: int) -> float:
