@@ -213,6 +213,11 @@ def read_toml(path: Path) -> dict:
             return tomllib.load(fh)
     except tomllib.TOMLDecodeError as exc:
         raise ConfigError(f"{path}: TOML syntax error: {exc}.") from None
+    except UnicodeDecodeError as exc:  # tomllib decodes UTF-8 itself: a binary file ends here
+        raise ConfigError(f"{path}: not a text case file (byte {exc.start} is not UTF-8); a case file is TOML "
+                          "text, for example the case.toml a run writes into its output folder.") from None
+    except OSError as exc:
+        raise ConfigError(f"{path}: cannot read the case file ({exc.strerror or exc}).") from None
 
 
 def describe(obj_cls) -> list[tuple[str, str, str, str]]:
