@@ -140,3 +140,68 @@ def test_resume_notes_changed_numerics_but_not_a_changed_thread_count(reference,
         assert ("changed numerics" in res.stderr) is note, res.stderr
         if not note:
             same_outputs(reference, out)
+
+
+def _failing_checkpoint_writer(fail_on: int, how: str):
+    """A write_checkpoint that works until call ``fail_on``, then writes half a file and
+    either raises ENOSPC (a full disk) or SIGKILLs its own process (a machine going down)."""
+    import errno
+    import os
+    from pathlib import Path
+
+    from shipsph.files import atomic_path
+    from shipsph.io import write_checkpoint
+
+    calls = []
+
+    def write(path, arrays, attrs):
+        calls.append(path)
+        if len(calls) < fail_on:
+            return write_checkpoint(path, arrays, attrs)
+        with atomic_path(path) as tmp:
+            Path(tmp).write_bytes(b"\x89HDF\r\n\x1a\n" + b"\0" * 4096)  # the first page of an HDF5 file
+            if how == "kill":
+                os.kill(os.getpid(), signal.SIGKILL)
+            raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC), str(tmp))
+
+    return write
+
+
+def test_a_full_disk_stops_the_run_with_exit_3_and_the_last_checkpoint_resumes_bit_for_bit(
+        reference, tmp_path, monkeypatch, capsys):
+    from shipsph.cli.main import main
+    from shipsph.simulation import runner
+
+    out = tmp_path / "full"
+    monkeypatch.setattr(runner, "write_checkpoint", _failing_checkpoint_writer(3, "enospc"))
+    code = main(["run", *CASE, "--out", str(out), "--set", "run.checkpoint_every=200"])
+    err = capsys.readouterr().err
+    assert code == 3, err
+    assert "No space left on device" in err and "checkpoint_000000400.h5" in err and "--resume auto" in err
+    assert "Traceback" not in err
+    kept = list_checkpoints(out / "checkpoints")
+    assert [p.name for p in kept][-1] == "checkpoint_000000400.h5"
+    assert not list((out / "checkpoints").glob(".*tmp*")), "the half-written file was left behind"
+    read_checkpoint(kept[-1])  # whole
+    monkeypatch.undo()
+    assert main(["run", *CASE, "--out", str(out), "--resume", "auto"]) == 0
+    same_outputs(reference, out)
+
+
+def test_a_process_killed_while_it_writes_a_checkpoint_resumes_from_the_one_before(reference, tmp_path):
+    out = tmp_path / "killed_in_write"
+    script = ("import sys; sys.path.insert(0, %r); import test_restart as t; from shipsph.simulation import runner; "
+              "runner.write_checkpoint = t._failing_checkpoint_writer(3, 'kill'); from shipsph.cli.main import main; "
+              "sys.exit(main(sys.argv[1:]))") % str(__import__("pathlib").Path(__file__).parent)
+    proc = subprocess.run([sys.executable, "-c", script, "run", *CASE, "--out", str(out),
+                           "--set", "run.checkpoint_every=200"], capture_output=True, text=True)
+    assert proc.returncode == -signal.SIGKILL, proc.stderr
+    assert [p.name for p in list_checkpoints(out / "checkpoints")][-1] == "checkpoint_000000400.h5"
+    assert list((out / "checkpoints").glob(".*tmp*")), "expected the killed writer's temporary file"
+    # a corrupt newest checkpoint (as a non-atomic copy would leave) is skipped with a warning
+    (out / "checkpoints" / "checkpoint_000000600.h5").write_bytes(b"\x89HDF\r\n\x1a\n" + b"\0" * 100)
+    res = subprocess.run(_cmd("--out", str(out), "--resume", "auto"), capture_output=True, text=True)
+    assert res.returncode == 0, res.stderr
+    assert "warning: skipping checkpoint checkpoint_000000600.h5" in res.stderr
+    assert "resumed from" in res.stderr and "checkpoint_000000400.h5" in res.stderr
+    same_outputs(reference, out)

@@ -1,7 +1,8 @@
 """``shipsph``: run, post, check, cases, info.
 
 User mistakes (bad case file, unknown key, a run that blows up) print one paragraph and
-exit with status 2 (3 for a blow-up); internal errors keep their traceback.
+exit with status 2 (3 for a blow-up or an output that cannot be written, e.g. a full disk);
+internal errors keep their traceback.
 """
 
 from __future__ import annotations
@@ -16,7 +17,7 @@ from shipsph import __version__
 from shipsph.config import ConfigError
 
 EXIT_USER = 2
-EXIT_BLOWUP = 3
+EXIT_BLOWUP = 3  # the run stopped: a blow-up, or an output it could not write (a full disk)
 EXIT_SIGNAL = 128  # + signal number, as a shell reports it
 
 
@@ -111,7 +112,7 @@ def _post(args) -> int:
 def _run(args) -> int:
     from shipsph import cases
     from shipsph.parallel import get_comm
-    from shipsph.simulation import RunInterrupted, SimulationError
+    from shipsph.simulation import OutputError, RunInterrupted, SimulationError
 
     comm = get_comm()
     cfg = cases.load_config(args.case, args.set)
@@ -125,6 +126,9 @@ def _run(args) -> int:
         result = sim.run(out, resume=args.resume)
     except SimulationError as exc:
         _say(f"shipsph: error: {exc} The offending particles and the last good state are in {out / 'failure'}.")
+        return EXIT_BLOWUP
+    except OutputError as exc:
+        _say(f"shipsph: error: {exc}")
         return EXIT_BLOWUP
     except RunInterrupted as exc:
         _say(f"shipsph: {exc}. Continue with: shipsph run {args.case} --out {out} --resume auto")

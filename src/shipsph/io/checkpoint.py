@@ -73,12 +73,15 @@ def list_checkpoints(folder) -> list[Path]:
     return [p for _, p in sorted(found)]
 
 
-def newest_valid_checkpoint(folder) -> Path | None:
-    """The newest checkpoint in ``folder`` that reads back whole (older ones are the fallback)."""
+def newest_valid_checkpoint(folder, skipped: list | None = None) -> Path | None:
+    """The newest checkpoint in ``folder`` that reads back whole (older ones are the fallback);
+    the newer ones that do not are appended to ``skipped`` as (path, reason)."""
     for path in reversed(list_checkpoints(folder)):
         try:
             read_checkpoint(path)
-        except CheckpointError:
+        except CheckpointError as exc:
+            if skipped is not None:
+                skipped.append((path, str(exc)))
             continue
         return path
     return None

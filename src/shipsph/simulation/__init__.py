@@ -1,5 +1,5 @@
 """The time loop: schedules, outputs, checkpoints, guards, monitoring."""
 
-from shipsph.simulation.runner import RunInterrupted, RunResult, Simulation, SimulationError
+from shipsph.simulation.runner import OutputError, RunInterrupted, RunResult, Simulation, SimulationError
 
-__all__ = ["Simulation", "SimulationError", "RunInterrupted", "RunResult"]
+__all__ = ["Simulation", "SimulationError", "OutputError", "RunInterrupted", "RunResult"]

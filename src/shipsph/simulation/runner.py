@@ -12,6 +12,7 @@ offending particles and the last good state to ``failure/`` and explains the lik
 
 from __future__ import annotations
 
+import contextlib
 import copy
 import json
 import math
@@ -53,6 +54,19 @@ DENSITY_BAND = 0.25  # |rho/rho0 - 1| beyond this is a blow-up for a weakly comp
 
 class SimulationError(RuntimeError):
     """The run became unphysical; the message says what happened and what to change."""
+
+
+class OutputError(RuntimeError):
+    """Writing an output or a checkpoint failed (a full disk, a lost mount, no permission):
+    the run stopped there; the message names the file, the reason and the last good checkpoint."""
+
+    def __init__(self, exc: OSError, time: float, step: int, checkpoint: Path | None):
+        self.time, self.step, self.checkpoint = time, step, checkpoint
+        what = exc.strerror or str(exc)
+        where = f" {exc.filename}" if exc.filename else ""
+        last = (f"the last good checkpoint, {checkpoint}, is intact: free the space (or fix the folder) and "
+                "continue with --resume auto" if checkpoint else "no checkpoint was written yet")
+        super().__init__(f"cannot write{where}: {what}. The run stopped at t = {time:.6g} s (step {step}); {last}.")
 
 
 class RunInterrupted(RuntimeError):
@@ -326,6 +340,11 @@ class Simulation:
                 self._write_failure(out / "failure", good, exc, n_out)
             monitor.finish("failed", last_ckpt, str(exc))
             raise
+        except OSError as exc:  # every write is atomic: what was written before is whole
+            error = OutputError(exc, m.time, m.step_count, last_ckpt)
+            with contextlib.suppress(OSError):
+                monitor.finish("failed", last_ckpt, str(error))
+            raise error from None
         finally:
             self._restore_signal_handlers(previous)
             monitor.close()
@@ -417,7 +436,11 @@ def _resolve_resume(resume, out: Path | None) -> Path | None:
     if str(resume) == "auto":
         if out is None:
             raise ConfigError("--resume auto needs an output folder (--out) to look for checkpoints in.")
-        return newest_valid_checkpoint(out / "checkpoints")
+        skipped: list = []
+        path = newest_valid_checkpoint(out / "checkpoints", skipped)
+        for bad, reason in skipped:
+            print(f"shipsph: warning: skipping checkpoint {bad.name}: {reason}", file=sys.stderr)
+        return path
     path = Path(resume)
     read_checkpoint(path)  # raises CheckpointError with the reason
     return path
