@@ -205,3 +205,16 @@ def test_a_process_killed_while_it_writes_a_checkpoint_resumes_from_the_one_befo
     assert "warning: skipping checkpoint checkpoint_000000600.h5" in res.stderr
     assert "resumed from" in res.stderr and "checkpoint_000000400.h5" in res.stderr
     same_outputs(reference, out)
+
+
+@pytest.mark.parametrize("t_short", ["0.6", "0.65"])
+def test_a_finished_run_extended_gives_the_straight_run_bit_for_bit(reference, tmp_path, t_short):
+    """0.65 lies off the output grid (its last step is cut short by t_end alone) and 0.6 one
+    ulp below 6 x 0.1: the final checkpoint holds the state before such a step, so the
+    extended run takes the steps of the straight one."""
+    out = tmp_path / f"extended_{t_short}"
+    short = subprocess.run(_cmd("--out", str(out), "--set", f"run.t_end={t_short}"), capture_output=True, text=True)
+    assert short.returncode == 0, short.stderr
+    res = subprocess.run(_cmd("--out", str(out), "--resume", "auto"), capture_output=True, text=True)
+    assert res.returncode == 0 and "resumed from" in res.stderr, res.stderr
+    same_outputs(reference, out)

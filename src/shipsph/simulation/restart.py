@@ -8,6 +8,10 @@ particles in exactly the order of the uninterrupted run and reproduces it bit fo
 
 from __future__ import annotations
 
+import contextlib
+import copy
+from dataclasses import dataclass
+
 import numpy as np
 
 from shipsph.io import CheckpointError
@@ -58,3 +62,46 @@ def restore_model(model, arrays: dict, attrs: dict, source: str = "checkpoint") 
     model.stats.steps = int(attrs["steps"])
     if model.openings is not None:
         model.openings.restore_attrs(attrs)
+
+
+@dataclass
+class SavedState:
+    """The model's state before a step, in memory (the particles and every counter a
+    checkpoint holds): what the run falls back to after a blow-up, and what it checkpoints
+    when its last step was cut short by t_end."""
+
+    store: object
+    time: float
+    step: int
+    last_dt: float
+    stats: object
+    totals: np.ndarray | None
+
+
+def capture(model) -> SavedState:
+    o = model.openings
+    return SavedState(model.store.copy(), model.time, model.step_count, model.last_dt, copy.copy(model.stats),
+                      None if o is None else o.totals.copy())
+
+
+@contextlib.contextmanager
+def swapped_in(model, saved: SavedState):
+    """The model holds ``saved`` inside the block (to measure or write it), its own state after."""
+    own = capture_refs(model)
+    _put(model, saved)
+    try:
+        yield model
+    finally:
+        _put(model, own)
+
+
+def capture_refs(model) -> SavedState:
+    o = model.openings
+    return SavedState(model.store, model.time, model.step_count, model.last_dt, model.stats,
+                      None if o is None else o.totals)
+
+
+def _put(model, s: SavedState) -> None:
+    model.store, model.time, model.step_count, model.last_dt, model.stats = s.store, s.time, s.step, s.last_dt, s.stats
+    if model.openings is not None:
+        model.openings.totals = s.totals

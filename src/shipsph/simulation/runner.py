@@ -15,7 +15,6 @@ from __future__ import annotations
 import contextlib
 import copy
 import json
-import math
 import signal
 import sys
 import threading
@@ -45,7 +44,7 @@ from shipsph.io import (
     write_vtu,
 )
 from shipsph.simulation.monitor import Monitor
-from shipsph.simulation.restart import model_arrays, restore_model
+from shipsph.simulation.restart import capture, model_arrays, restore_model, swapped_in
 
 BASE_COLUMNS = ("time", "dt", "n_particles", "mass", "e_kin", "e_pot", "e_elastic", "max_u",
                 "rho_min", "rho_max", "clamp_events", "inside_walls")
@@ -271,7 +270,6 @@ class Simulation:
                 raise ConfigError(f"cannot resume: {exc}") from None
         ckpt_dir = out / "checkpoints" if out is not None else None
         t_end = rc.t_end
-        n_outputs = int(math.floor(t_end / rc.output_interval + 1e-9))
         monitor = Monitor(self.name, out if root else None, rc.progress and root, t_end, m)
         last_ckpt_wall = _time.perf_counter()
         last_ckpt: Path | None = None
@@ -297,33 +295,42 @@ class Simulation:
                 monitor.output(row, last_ckpt)
             n_out += 1
 
-        def checkpoint():
+        def checkpoint(saved=None, n_saved=0):
+            """The model's state, or ``saved`` (with its output count ``n_saved``)."""
             nonlocal last_ckpt, last_ckpt_wall
             if ckpt_dir is not None:
-                v = self._view()
-                if v is not None:
-                    last_ckpt = self.write_checkpoint(ckpt_dir, n_out, m=v)
+                with swapped_in(m, saved) if saved is not None else contextlib.nullcontext():
+                    v = self._view()
+                    if v is not None:
+                        last_ckpt = self.write_checkpoint(ckpt_dir, n_saved if saved is not None else n_out, m=v)
                 last_ckpt_wall = _time.perf_counter()
 
         previous = self._install_signal_handlers()
-        good = None
+        good = cut_short = None
         try:
             if result.resumed_from is None:
                 output()
             while m.time < t_end * (1 - 1e-12):
-                good = (m.store.copy(), m.time, m.step_count)
-                next_t = min(t_end, rc.output_interval * n_out)
-                dt = m.step(dt_max=max(next_t - m.time, 1e-300))
+                good, n_before = capture(m), n_out
+                next_out = rc.output_interval * n_out
+                next_t = min(t_end, next_out)
+                dt_max = max(next_t - m.time, 1e-300)
+                dt = m.step(dt_max=dt_max)
+                # a last step cut short by t_end alone (t_end off the output grid) is not a step of the
+                # longer run: the final checkpoint holds the state before it, so that a run extended with
+                # --resume auto --set run.t_end=LATER takes the straight run's steps, bit for bit
+                ended = m.time >= t_end * (1 - 1e-12)
+                cut_short = (good, n_before) if ended and dt == dt_max and t_end < next_out else None
                 self.check()
                 monitor.step(dt)
                 if m.time >= next_t * (1 - 1e-12) or m.time >= t_end * (1 - 1e-12):
-                    output(final=m.time >= t_end * (1 - 1e-12) or n_out >= n_outputs)
+                    output(final=ended)  # the snapshot at t_end, wherever the snapshot schedule is
                 if rc.max_steps and m.step_count >= rc.max_steps:
                     if last_output_time != m.time:
                         output(final=True)
                     break
-                due = bool(rc.checkpoint_every and m.step_count % rc.checkpoint_every == 0) or bool(
-                    rc.checkpoint_interval and _time.perf_counter() - last_ckpt_wall >= rc.checkpoint_interval)
+                due = not ended and (bool(rc.checkpoint_every and m.step_count % rc.checkpoint_every == 0) or bool(
+                    rc.checkpoint_interval and _time.perf_counter() - last_ckpt_wall >= rc.checkpoint_interval))
                 signum = self._signal or 0
                 if comm.size > 1:  # the ranks decide together (wall clocks and signals differ)
                     due, signum = comm.allreduce(int(due), "max"), comm.allreduce(signum, "max")
@@ -333,7 +340,7 @@ class Simulation:
                     checkpoint()
                     monitor.finish("interrupted", last_ckpt)
                     raise RunInterrupted(signum, m.time, m.step_count, last_ckpt)
-            checkpoint()
+            checkpoint(*(cut_short or ()))
             monitor.finish("finished", last_ckpt)
         except SimulationError as exc:
             if out is not None and good is not None:
@@ -385,7 +392,7 @@ class Simulation:
         st = m.store
         flags = np.stack([bad_nan, bad_rho, bad_out]).astype(np.int8)[:, bad]
         parts = self.comm.gather((st.positions[:, bad], st.velocities[:, bad], st["rho"][bad], st.ids[bad], flags))
-        store, t, step = good
+        store, t, step = good.store, good.time, good.step
         now = (m.time, m.step_count)
         m.time, m.step_count = t, step
         v = self._view(store=store)  # collective
