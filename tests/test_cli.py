@@ -8,6 +8,7 @@ import subprocess
 import sys
 
 import numpy as np
+import pytest
 
 from shipsph.io import read_vtkhdf
 
@@ -144,3 +145,40 @@ def test_guard_writes_the_offending_particles_and_the_last_good_state(tmp_path):
     assert attrs["time"] == t_good and arrays["gid"].size == good_pts.shape[0]
     status = json.loads((out / "status.json").read_text())
     assert status["state"] == "failed" and "numerics.cfl" in status["message"]
+
+
+def test_a_resolution_beyond_the_machine_is_refused_in_a_second_naming_the_key():
+    """Before anything is allocated (it used to allocate until the out-of-memory killer came)."""
+    import time
+
+    for case, key in (("dambreak3d", "geometry.a_over_dx"), ("towing", "geometry.draft_over_dx"),
+                      ("kelvin3d", "geometry.lambda_over_dx"), ("hydrostatic2d", "geometry.depth_over_dx")):
+        t0 = time.process_time()
+        res = shipsph("check", case, "--set", f"{key}=1000000000")
+        assert res.returncode == 2, (case, res.stderr)
+        assert "Traceback" not in res.stderr and f"{key} = 1000000000" in res.stderr, res.stderr
+        assert "more than the" in res.stderr and "this machine has free" in res.stderr
+        assert time.process_time() - t0 < 1.0  # the parent's CPU: the child is timed by its own answer
+
+
+def test_run_refuses_a_case_the_memory_cannot_hold_unless_forced(tmp_path, monkeypatch, capsys):
+    from shipsph import memory
+    from shipsph.cli.main import main
+
+    monkeypatch.setattr(memory, "SMALL", 0)
+    monkeypatch.setattr(memory, "available_bytes", lambda: 1000)  # a machine with 1000 bytes free
+    args = ["run", "dambreak2d", "--set", "geometry.a_over_dx=6", "--set", "run.t_end=0.01",
+            "--set", "run.progress=false", "--out", str(tmp_path / "a")]
+    assert main(args) == 2
+    err = capsys.readouterr().err
+    assert "72 particles need about 72 KiB, more than the 1e+03 B this machine has free" in err, err
+    assert "geometry.a_over_dx = 6" in err and "--force" in err
+    assert not (tmp_path / "a").exists()
+    assert main(args + ["--force"]) == 0
+    assert (tmp_path / "a" / "diagnostics.csv").exists()
+    with pytest.raises(memory.TooLarge, match="per rank"):  # ranks of a node share its memory
+        memory.share_among(4)
+        try:
+            memory.require(10, 1000, "particles")
+        finally:
+            memory.share_among(1)

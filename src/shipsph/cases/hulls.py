@@ -14,6 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
+from shipsph import memory
 from shipsph.boundaries import MirrorPlane, WallElements, walls_from_mesh
 from shipsph.cases.common import G, RHO0, Fluid, build_model, hydrostatic_error, support_radius, time_unit
 from shipsph.config import Config, ConfigError, NumericsConfig, RunConfig, StartupConfig, spec
@@ -66,6 +67,7 @@ def hull_mesh(g: HullShape, dx: float):
         nx = max(80, int(math.ceil(L / (0.35 * dx))))
         nz = max(24, int(math.ceil(g.draft * math.hypot(1.0, g.beam / g.draft) / (0.35 * dx))))  # edges along the flare
         nyd = max(1, int(math.ceil(g.beam / (0.35 * dx))))
+        memory.require(2 * (nx * nz + nx * nyd), memory.BYTES_PER_PANEL, "hull panels")
         return wigley_hull(L, g.beam, g.draft, g.freeboard, nx=nx, nz=nz, clustered=False, ny_deck=nyd), "wigley"
     path = Path(g.hull)
     try:

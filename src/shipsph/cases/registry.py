@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+from dataclasses import fields
 from pathlib import Path
 
+from shipsph import memory
 from shipsph.cases import channel, dambreak, hulls, tanks, towing
 from shipsph.config import Config, ConfigError, apply_mapping, apply_overrides, read_toml
 
@@ -45,4 +47,11 @@ def build(case_or_config, overrides=()):
     cfg = case_or_config if isinstance(case_or_config, Config) else load_config(case_or_config, overrides)
     if isinstance(case_or_config, Config) and overrides:
         cfg = apply_overrides(cfg, overrides)
-    return _CASES[cfg.case][0](cfg)
+    try:
+        return _CASES[cfg.case][0](cfg)
+    except memory.TooLarge as exc:
+        keys = [f"geometry.{f.name} = {getattr(cfg.geometry, f.name)}" for f in fields(cfg.geometry)
+                if f.name.endswith("_over_dx")]
+        by = f" (the resolution is set by {', '.join(keys)})" if keys else ""
+        raise ConfigError(f"case {cfg.case!r}: {exc}{by}. Lower the resolution, run on more nodes with MPI, "
+                          "or add --force to `shipsph run` to try anyway.") from None

@@ -8,12 +8,14 @@ internal errors keep their traceback.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import math
+import os
 import sys
 from pathlib import Path
 
-from shipsph import __version__
+from shipsph import __version__, memory
 from shipsph.config import ConfigError
 
 EXIT_USER = 2
@@ -33,6 +35,8 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument("--resume", default=None, metavar="auto|PATH",
                      help="continue from the newest valid checkpoint in OUT/checkpoints (auto) or from PATH")
     run.add_argument("--figure", action="store_true", help="save a picture of the final state")
+    run.add_argument("--force", action="store_true",
+                     help="build the case even if its estimated memory exceeds what this machine has free")
     post = sub.add_parser("post", help="recompute wave fields, cuts and figures from a run's saved output")
     post.add_argument("run_dir", help="the run's output folder (holds case.toml and the snapshots)")
     post.add_argument("--window", type=float, default=None, metavar="T0",
@@ -100,6 +104,16 @@ def _warm_up_compilation(comm) -> None:
     comm.barrier()
 
 
+def _ranks_on_this_node(comm) -> int:
+    """Ranks sharing this node's memory: the MPI launcher's count where it gives one, else
+    all of them (every rank builds the whole case before the slabs are cut)."""
+    for var in ("MPI_LOCALNRANKS", "OMPI_COMM_WORLD_LOCAL_SIZE", "MV2_COMM_WORLD_LOCAL_SIZE", "SLURM_NTASKS_PER_NODE"):
+        value = os.environ.get(var, "")
+        if value.isdigit() and int(value) > 0:
+            return int(value)
+    return comm.size
+
+
 def _post(args) -> int:
     from shipsph.postprocess import post
 
@@ -117,7 +131,9 @@ def _run(args) -> int:
     comm = get_comm()
     cfg = cases.load_config(args.case, args.set)
     _warm_up_compilation(comm)
-    sim = cases.build(cfg)
+    memory.share_among(_ranks_on_this_node(comm))
+    with memory.unlimited() if args.force else contextlib.nullcontext():
+        sim = cases.build(cfg)
     out = Path(args.out) if args.out else Path("results") / cfg.case
     n_total = comm.allreduce(sim.model.store.n, "sum") if comm.size > 1 else sim.model.store.n
     ranks = f" on {comm.size} MPI ranks" if comm.size > 1 else ""

@@ -6,6 +6,8 @@ import math
 
 import numpy as np
 
+from shipsph import memory
+
 
 def lattice_box(lo, hi, dx: float, dim: int) -> np.ndarray:
     """Points of spacing dx filling [lo, hi], the first/last layers dx/2 inside each face.
@@ -14,13 +16,14 @@ def lattice_box(lo, hi, dx: float, dim: int) -> np.ndarray:
     """
     lo = np.asarray(lo, dtype=float)
     hi = np.asarray(hi, dtype=float)
+    counts = [1 if dim == 2 and a == 1 else max(0, int(np.floor((hi[a] - lo[a]) / dx + 1e-9))) for a in range(3)]
+    memory.require(math.prod(counts), memory.BYTES_PER_PARTICLE, "particles")  # before anything is allocated
     axes = []
     for a in range(3):
         if dim == 2 and a == 1:
             axes.append(np.zeros(1))
             continue
-        n = int(np.floor((hi[a] - lo[a]) / dx + 1e-9))
-        axes.append(lo[a] + dx * (np.arange(n) + 0.5))
+        axes.append(lo[a] + dx * (np.arange(counts[a]) + 0.5))
     g = np.meshgrid(*axes, indexing="ij")
     return np.stack([c.ravel() for c in g], axis=1)
 

@@ -13,6 +13,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from shipsph import memory
+
 
 class _PlanarFaces:
     """What segment, triangle and parallelogram meshes share: corners, centroids,
@@ -74,6 +76,7 @@ class TriangleMesh(_PlanarFaces):
         corners = self.corners
         longest = self.longest_edges
         levels = np.maximum(0, np.ceil(np.log2(np.maximum(longest / max_edge, 1.0)) - 1e-12))
+        memory.require(int(np.sum(4.0 ** np.minimum(levels, 40))), memory.BYTES_PER_WALL_ELEMENT, "wall elements")
         out = []
         for lev in np.unique(levels).astype(int):
             c = corners[levels == lev]
@@ -165,8 +168,10 @@ class QuadMesh(_PlanarFaces):
         """Split every parallelogram into k x k until both sides are <= max_edge."""
         c = self.corners
         e1, e2 = c[:, 1] - c[:, 0], c[:, 3] - c[:, 0]
-        k1 = np.maximum(1, np.ceil(np.linalg.norm(e1, axis=1) / max_edge - 1e-12)).astype(int)
-        k2 = np.maximum(1, np.ceil(np.linalg.norm(e2, axis=1) / max_edge - 1e-12)).astype(int)
+        k1 = np.maximum(1, np.ceil(np.linalg.norm(e1, axis=1) / max_edge - 1e-12))
+        k2 = np.maximum(1, np.ceil(np.linalg.norm(e2, axis=1) / max_edge - 1e-12))
+        memory.require(int(np.sum(k1 * k2)), memory.BYTES_PER_WALL_ELEMENT, "wall elements")
+        k1, k2 = k1.astype(int), k2.astype(int)
         out = []
         for a, u, v, n1, n2 in zip(c[:, 0], e1, e2, k1, k2):
             i, j = np.meshgrid(np.arange(n1), np.arange(n2), indexing="ij")
@@ -207,7 +212,9 @@ class SegmentMesh(_PlanarFaces):
 
     def refined(self, max_edge: float) -> "SegmentMesh":
         c = self.corners
-        pieces = np.maximum(1, np.ceil(self.areas / max_edge - 1e-12)).astype(int)
+        pieces = np.maximum(1, np.ceil(self.areas / max_edge - 1e-12))
+        memory.require(int(np.sum(pieces)), memory.BYTES_PER_WALL_ELEMENT, "wall elements")
+        pieces = pieces.astype(int)
         out = []
         for a, b, k in zip(c[:, 0], c[:, 1], pieces):
             s = np.linspace(0.0, 1.0, k + 1)[:, None]
