@@ -171,13 +171,18 @@ class QuadMesh(_PlanarFaces):
         k1 = np.maximum(1, np.ceil(np.linalg.norm(e1, axis=1) / max_edge - 1e-12))
         k2 = np.maximum(1, np.ceil(np.linalg.norm(e2, axis=1) / max_edge - 1e-12))
         memory.require(int(np.sum(k1 * k2)), memory.BYTES_PER_WALL_ELEMENT, "wall elements")
-        k1, k2 = k1.astype(int), k2.astype(int)
-        out = []
-        for a, u, v, n1, n2 in zip(c[:, 0], e1, e2, k1, k2):
+        k1, k2 = k1.astype(np.int64), k2.astype(np.int64)
+        # faces in their order, each as its k1 x k2 squares; the faces that share (k1, k2) are
+        # split together (a loop per face cost 10 s for the 110 000 squares of a small 3D tank)
+        start = np.concatenate([[0], np.cumsum(k1 * k2)])
+        q = np.empty((int(start[-1]), 4, 3))
+        for n1, n2 in sorted(set(zip(k1.tolist(), k2.tolist()))):
+            f = np.flatnonzero((k1 == n1) & (k2 == n2))
             i, j = np.meshgrid(np.arange(n1), np.arange(n2), indexing="ij")
-            p00 = a + (i.ravel()[:, None] / n1) * u + (j.ravel()[:, None] / n2) * v
-            out.append(np.stack([p00, p00 + u / n1, p00 + u / n1 + v / n2, p00 + v / n2], axis=1))
-        q = np.concatenate(out) if out else c[:0]
+            a, u, v = c[f, 0][:, None, :], e1[f][:, None, :], e2[f][:, None, :]
+            p00 = a + (i.ravel()[None, :, None] / n1) * u + (j.ravel()[None, :, None] / n2) * v
+            rows = (start[f][:, None] + np.arange(n1 * n2)[None, :]).ravel()
+            q[rows] = np.stack([p00, p00 + u / n1, p00 + u / n1 + v / n2, p00 + v / n2], axis=2).reshape(-1, 4, 3)
         return QuadMesh(q.reshape(-1, 3), np.arange(q.shape[0] * 4).reshape(-1, 4))
 
 
