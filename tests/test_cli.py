@@ -161,6 +161,22 @@ def test_a_resolution_beyond_the_machine_is_refused_in_a_second_naming_the_key()
         assert time.process_time() - t0 < 1.0  # the parent's CPU: the child is timed by its own answer
 
 
+def test_check_at_a_resolution_the_machine_cannot_hold_answers_at_once(monkeypatch, capsys):
+    """The reported defect: `check dambreak3d` at a/dx = 400 (1.3e8 particles) had not answered
+    after 60 s. On a machine with 8 GiB free it now refuses before allocating."""
+    import time
+
+    from shipsph import memory
+    from shipsph.cli.main import main
+
+    monkeypatch.setattr(memory, "available_bytes", lambda: 8 << 30)
+    t0 = time.perf_counter()
+    assert main(["check", "dambreak3d", "--set", "geometry.a_over_dx=400"]) == 2
+    assert time.perf_counter() - t0 < 5.0
+    err = capsys.readouterr().err
+    assert "1.28e+08 particles need about 122 GiB, more than the 8 GiB" in err, err
+
+
 def test_run_refuses_a_case_the_memory_cannot_hold_unless_forced(tmp_path, monkeypatch, capsys):
     from shipsph import memory
     from shipsph.cli.main import main
@@ -182,3 +198,20 @@ def test_run_refuses_a_case_the_memory_cannot_hold_unless_forced(tmp_path, monke
             memory.require(10, 1000, "particles")
         finally:
             memory.share_among(1)
+
+
+def test_doctor_checks_the_set_up_and_names_what_is_wrong(tmp_path):
+    import os
+
+    ok = shipsph("doctor", "--out", str(tmp_path / "out"))
+    assert ok.returncode == 0, ok.stdout + ok.stderr
+    for what in ("threads:", "numba cache:", "memory:", "MPI:", "disk:"):
+        assert what in ok.stdout
+    assert "2 ranks exchanged a message" in ok.stdout
+    blocker = tmp_path / "a_file"
+    blocker.write_text("")
+    env = dict(os.environ, NUMBA_CACHE_DIR=str(blocker / "cache"))  # a folder inside a file: not writable
+    bad = subprocess.run([sys.executable, "-m", "shipsph.cli.main", "doctor", "--out", str(tmp_path)],
+                         capture_output=True, text=True, env=env)
+    assert bad.returncode == 1 and "Traceback" not in bad.stderr
+    assert f"error   numba cache: {blocker / 'cache'} is not writable" in bad.stdout

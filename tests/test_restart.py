@@ -142,10 +142,17 @@ def test_resume_notes_changed_numerics_but_not_a_changed_thread_count(reference,
             same_outputs(reference, out)
 
 
+def _sha256(path) -> str:
+    import hashlib
+
+    return hashlib.sha256(path.read_bytes()).hexdigest()
+
+
 def _failing_checkpoint_writer(fail_on: int, how: str):
     """A write_checkpoint that works until call ``fail_on``, then writes half a file and
     either raises ENOSPC (a full disk) or SIGKILLs its own process (a machine going down)."""
     import errno
+    import hashlib
     import os
     from pathlib import Path
 
@@ -157,7 +164,10 @@ def _failing_checkpoint_writer(fail_on: int, how: str):
     def write(path, arrays, attrs):
         calls.append(path)
         if len(calls) < fail_on:
-            return write_checkpoint(path, arrays, attrs)
+            write_checkpoint(path, arrays, attrs)
+            digest = hashlib.sha256(Path(path).read_bytes()).hexdigest()  # what must survive, byte for byte
+            Path(path).with_suffix(".sha256").write_text(digest)
+            return None
         with atomic_path(path) as tmp:
             Path(tmp).write_bytes(b"\x89HDF\r\n\x1a\n" + b"\0" * 4096)  # the first page of an HDF5 file
             if how == "kill":
@@ -182,7 +192,8 @@ def test_a_full_disk_stops_the_run_with_exit_3_and_the_last_checkpoint_resumes_b
     kept = list_checkpoints(out / "checkpoints")
     assert [p.name for p in kept][-1] == "checkpoint_000000400.h5"
     assert not list((out / "checkpoints").glob(".*tmp*")), "the half-written file was left behind"
-    read_checkpoint(kept[-1])  # whole
+    read_checkpoint(kept[-1])  # whole, and the bytes it had when it was written
+    assert _sha256(kept[-1]) == kept[-1].with_suffix(".sha256").read_text()
     monkeypatch.undo()
     assert main(["run", *CASE, "--out", str(out), "--resume", "auto"]) == 0
     same_outputs(reference, out)
@@ -198,6 +209,8 @@ def test_a_process_killed_while_it_writes_a_checkpoint_resumes_from_the_one_befo
     assert proc.returncode == -signal.SIGKILL, proc.stderr
     assert [p.name for p in list_checkpoints(out / "checkpoints")][-1] == "checkpoint_000000400.h5"
     assert list((out / "checkpoints").glob(".*tmp*")), "expected the killed writer's temporary file"
+    survivor = out / "checkpoints" / "checkpoint_000000400.h5"
+    assert _sha256(survivor) == survivor.with_suffix(".sha256").read_text()
     # a corrupt newest checkpoint (as a non-atomic copy would leave) is skipped with a warning
     (out / "checkpoints" / "checkpoint_000000600.h5").write_bytes(b"\x89HDF\r\n\x1a\n" + b"\0" * 100)
     res = subprocess.run(_cmd("--out", str(out), "--resume", "auto"), capture_output=True, text=True)

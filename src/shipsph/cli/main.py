@@ -1,4 +1,4 @@
-"""``shipsph``: run, post, check, cases, info.
+"""``shipsph``: run, post, check, cases, info, doctor.
 
 User mistakes (bad case file, unknown key, a run that blows up) print one paragraph and
 exit with status 2 (3 for a blow-up or an output that cannot be written, e.g. a full disk);
@@ -49,6 +49,8 @@ def _parser() -> argparse.ArgumentParser:
     chk.add_argument("--set", action="append", default=[], metavar="SECTION.KEY=VALUE")
     sub.add_parser("cases", help="list the built-in cases")
     sub.add_parser("info", help="version, threading and MPI availability")
+    doc = sub.add_parser("doctor", help="check this set-up: threads, numba cache, memory, MPI across 2 ranks, disk")
+    doc.add_argument("--out", default="results", help="the output folder whose disk is checked (default: results)")
     return p
 
 
@@ -59,7 +61,8 @@ def main(argv=None) -> int:
     args = _parser().parse_args(argv)
     comm = get_comm()
     try:
-        return {"run": _run, "post": _post, "check": _check, "cases": _cases, "info": _info}[args.command](args)
+        return {"run": _run, "post": _post, "check": _check, "cases": _cases, "info": _info,
+                "doctor": _doctor}[args.command](args)
     except (ConfigError, CheckpointError) as exc:  # raised alike on every rank
         _say(f"shipsph: error: {exc}")
         return EXIT_USER
@@ -213,6 +216,12 @@ def _cases(args) -> int:
     for name, desc in cases.list_cases().items():
         print(f"{name:16s} {desc}")
     return 0
+
+
+def _doctor(args) -> int:
+    from shipsph.cli.doctor import doctor
+
+    return doctor(Path(args.out))
 
 
 def _info(args) -> int:
