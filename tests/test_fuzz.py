@@ -14,6 +14,7 @@ from __future__ import annotations
 import contextlib
 import io
 import math
+import os
 import struct
 import tempfile
 from dataclasses import fields
@@ -34,7 +35,9 @@ from shipsph.geometry import GeometryError  # noqa: E402
 from shipsph.geometry.stl import read_mesh, write_stl  # noqa: E402
 from shipsph.geometry.primitives import box_mesh  # noqa: E402
 
-FUZZ = settings(max_examples=150, deadline=None, derandomize=True,
+# CI: 150 examples per test from a fixed seed (derandomize); a longer search with
+# SHIPSPH_FUZZ_EXAMPLES=5000 pytest tests/test_fuzz.py --hypothesis-show-statistics
+FUZZ = settings(max_examples=int(os.environ.get("SHIPSPH_FUZZ_EXAMPLES", "150")), deadline=None, derandomize=True,
                 suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
 CASES = sorted(list_cases())
 

@@ -176,10 +176,13 @@ def _check(args) -> int:
     from shipsph import cases
 
     cfg = cases.load_config(args.case, args.set)
-    report = {"case": cfg.case, **_size_and_cost(cases.build(cfg), cfg)}
-    if hasattr(cfg.geometry, "layered"):  # the same case on the other lattice, unpacked (the counts do not depend on it)
+    # built unpacked: packing moves particles by a fraction of dx, which changes none of the
+    # counts and the cost model's near-wall count by a few particles, and took 3/4 of the time
+    unpacked = args.set + ["startup.pack_iterations=0"]
+    report = {"case": cfg.case, **_size_and_cost(cases.build(cases.load_config(args.case, unpacked)), cfg)}
+    if hasattr(cfg.geometry, "layered"):  # the same case on the other lattice
         flip = "false" if cfg.geometry.layered else "true"
-        other = cases.load_config(args.case, args.set + [f"geometry.layered={flip}", "startup.pack_iterations=0"])
+        other = cases.load_config(args.case, unpacked + [f"geometry.layered={flip}"])
         key = "uniform" if cfg.geometry.layered else "layered"
         try:
             report[key] = _size_and_cost(cases.build(other), other)
