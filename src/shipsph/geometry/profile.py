@@ -28,7 +28,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from shipsph.backend import device
-from shipsph.geometry.inside import winding_number
+from shipsph.geometry.inside import inside_by_rays, winding_number
 
 # frame layout: raster origin x, z, spacing, plane y0
 PROFILE_OX, PROFILE_OZ, PROFILE_DR, PROFILE_Y0 = 0, 1, 2, 3
@@ -48,6 +48,23 @@ def pair_blocked(xi, yi, zi, xj, yj, zj, mask, frame):
     if ix < 0 or iz < 0 or ix >= mask.shape[0] or iz >= mask.shape[1]:
         return False
     return mask[ix, iz] != 0
+
+
+def _inside_on_plane(pts: np.ndarray, mesh, y0: float, zs: np.ndarray) -> np.ndarray:
+    """Points (n, 3) on the plane y = y0, in rows z = zs[k] along x, inside the closed mesh.
+
+    By the parity of ray crossings along each row (milliseconds), cast at y0 and a hair to
+    either side; a row where the three disagree (a ray through an edge or a vertex on the
+    plane, as a half hull's centreline has) is decided by the generalised winding number,
+    which is exact but costs points x triangles (11 s for the default Wigley's raster)."""
+    rows = np.rint((pts[:, 2] - zs[0]) / (zs[1] - zs[0] if zs.size > 1 else 1.0)).astype(np.int64)
+    eps = 1e-9 * max(float(np.ptp(mesh.vertices[:, 1])), 1e-300)
+    votes = [inside_by_rays(pts, mesh, np.array([y0 + e]), zs, rows) for e in (0.0, eps, -eps)]
+    inside = votes[0]
+    unsure = np.isin(rows, np.unique(rows[(votes[0] != votes[1]) | (votes[0] != votes[2])]))
+    if unsure.any():
+        inside[unsure] = winding_number(pts[unsure], mesh) > 0.5
+    return inside
 
 
 @dataclass(frozen=True)
@@ -70,7 +87,7 @@ class CentrePlaneProfile:
         zs = np.arange(lo[2] - pad, hi[2] + pad + spacing, spacing)
         cx, cz = np.meshgrid(xs + 0.5 * spacing, zs + 0.5 * spacing, indexing="ij")
         pts = np.stack([cx.ravel(), np.full(cx.size, y0), cz.ravel()], axis=1)
-        mask = (winding_number(pts, mesh) > 0.5).reshape(cx.shape)
+        mask = _inside_on_plane(pts, mesh, y0, zs + 0.5 * spacing).reshape(cx.shape)
         return cls(mask.astype(np.uint8), _dilate(mask, radius / spacing + 1.0).astype(np.uint8),
                    np.array([xs[0], zs[0], spacing, y0], dtype=np.float64), float(radius))
 
