@@ -11,7 +11,6 @@ import argparse
 import contextlib
 import json
 import math
-import os
 import sys
 from pathlib import Path
 
@@ -107,16 +106,6 @@ def _warm_up_compilation(comm) -> None:
     comm.barrier()
 
 
-def _ranks_on_this_node(comm) -> int:
-    """Ranks sharing this node's memory: the MPI launcher's count where it gives one, else
-    all of them (every rank builds the whole case before the slabs are cut)."""
-    for var in ("MPI_LOCALNRANKS", "OMPI_COMM_WORLD_LOCAL_SIZE", "MV2_COMM_WORLD_LOCAL_SIZE", "SLURM_NTASKS_PER_NODE"):
-        value = os.environ.get(var, "")
-        if value.isdigit() and int(value) > 0:
-            return int(value)
-    return comm.size
-
-
 def _post(args) -> int:
     from shipsph.postprocess import post
 
@@ -134,7 +123,7 @@ def _run(args) -> int:
     comm = get_comm()
     cfg = cases.load_config(args.case, args.set)
     _warm_up_compilation(comm)
-    memory.share_among(_ranks_on_this_node(comm))
+    memory.share_among(comm.ranks_per_node())  # every rank builds the whole case before the slabs are cut
     with memory.unlimited() if args.force else contextlib.nullcontext():
         sim = cases.build(cfg)
     out = Path(args.out) if args.out else Path("results") / cfg.case
@@ -147,7 +136,9 @@ def _run(args) -> int:
         _say(f"shipsph: error: {exc} The offending particles and the last good state are in {out / 'failure'}.")
         return EXIT_BLOWUP
     except OutputError as exc:
-        _say(f"shipsph: error: {exc}")
+        print(f"shipsph: error: {exc}", file=sys.stderr)  # the writing rank saw it, maybe not rank 0
+        if comm.size > 1:  # the other ranks wait in a collective for the one that stopped
+            comm.abort(EXIT_BLOWUP)
         return EXIT_BLOWUP
     except RunInterrupted as exc:
         _say(f"shipsph: {exc}. Continue with: shipsph run {args.case} --out {out} --resume auto")
