@@ -6,6 +6,7 @@ is one new module rather than a second copy of the physics (ARCHITECTURE.md sect
 """
 
 from shipsph.backend.cpu import (
+    cache_folder,
     device,
     parallel,
     prange,
@@ -16,6 +17,7 @@ from shipsph.backend.cpu import (
 )
 
 __all__ = [
+    "cache_folder",
     "device",
     "parallel",
     "prange",

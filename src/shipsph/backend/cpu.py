@@ -37,7 +37,8 @@ from numba.core.caching import FunctionCache
 
 FASTMATH = {"reassoc", "contract", "arcp", "nsz"}
 
-__all__ = ["device", "serial", "parallel", "prange", "set_threads", "get_threads", "threading_info", "CachedKernel"]
+__all__ = ["device", "serial", "parallel", "prange", "set_threads", "get_threads", "threading_info", "cache_folder",
+           "CachedKernel"]
 
 #: every parallel kernel by a key its module recreates on import (the child finds it there)
 _REGISTRY: dict[str, "CachedKernel"] = {}
@@ -203,6 +204,11 @@ def set_threads(n: int | None) -> int:
 
 def get_threads() -> int:
     return numba.get_num_threads()
+
+
+def cache_folder() -> str | None:
+    """numba's cache folder when NUMBA_CACHE_DIR sets one, else None (beside the sources)."""
+    return numba.config.CACHE_DIR or None
 
 
 def threading_info() -> dict:

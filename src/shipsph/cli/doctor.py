@@ -29,24 +29,25 @@ def _line(level: str, what: str, text: str) -> tuple[str, str]:
 
 
 def check_threads():
-    import numba
+    from shipsph.backend import threading_info
 
+    info = threading_info()
     try:
         cores = len(os.sched_getaffinity(0))
     except AttributeError:  # not on Linux
         cores = os.cpu_count() or 1
-    threads = numba.config.NUMBA_NUM_THREADS
+    threads = info["max_threads"]
     if threads > cores:
         return _line("warning", "threads", f"numba will start {threads} threads on {cores} usable cores; set "
                      f"NUMBA_NUM_THREADS={cores} or numerics.threads (oversubscribed threads slow every loop)")
     return _line("ok", "threads", f"{threads} numba threads on {cores} usable cores "
-                 f"(numerics.threads picks fewer; layer {numba.config.THREADING_LAYER})")
+                 f"(numerics.threads picks fewer)")
 
 
 def check_numba_cache():
-    import numba
+    from shipsph.backend import cache_folder
 
-    folder = Path(numba.config.CACHE_DIR or Path(__file__).resolve().parents[1] / "physics" / "__pycache__")
+    folder = Path(cache_folder() or Path(__file__).resolve().parents[1] / "physics" / "__pycache__")
     try:
         folder.mkdir(parents=True, exist_ok=True)
         with tempfile.NamedTemporaryFile(dir=folder, prefix=".shipsph-doctor-"):
