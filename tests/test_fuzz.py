@@ -91,6 +91,15 @@ def toml_documents(draw) -> str:
     return "\n".join(lines) + "\n"
 
 
+@contextlib.contextmanager
+def _file(name: str, raw: bytes):
+    """A temporary file ``name`` holding ``raw``."""
+    with tempfile.TemporaryDirectory() as tmp:
+        path = Path(tmp) / name
+        path.write_bytes(raw)
+        yield path
+
+
 def _user_error_or_config(fn, *args):
     """Call ``fn``: a Config is fine, a ConfigError must say something; anything else fails."""
     try:
@@ -110,9 +119,7 @@ def _cli_check(path: Path) -> tuple[int, str]:
 @FUZZ
 @given(st.binary(max_size=400))
 def test_random_bytes_as_a_case_file_exit_2_naming_the_file(raw):
-    with tempfile.TemporaryDirectory() as tmp:
-        path = Path(tmp) / "case.toml"
-        path.write_bytes(raw)
+    with _file("case.toml", raw) as path:
         try:
             load_config(str(path))
         except ConfigError as exc:
@@ -172,9 +179,7 @@ def _mesh_or_geometry_error(path: Path):
 @FUZZ
 @given(st.binary(max_size=600))
 def test_random_bytes_as_a_mesh_file_give_a_geometry_error(raw):
-    with tempfile.TemporaryDirectory() as tmp:
-        path = Path(tmp) / "hull.stl"
-        path.write_bytes(raw)
+    with _file("hull.stl", raw) as path:
         _mesh_or_geometry_error(path)
 
 

@@ -87,18 +87,14 @@ def capture(model) -> SavedState:
 @contextlib.contextmanager
 def swapped_in(model, saved: SavedState):
     """The model holds ``saved`` inside the block (to measure or write it), its own state after."""
-    own = capture_refs(model)
+    o = model.openings
+    own = SavedState(model.store, model.time, model.step_count, model.last_dt, model.stats,
+                     None if o is None else o.totals)
     _put(model, saved)
     try:
         yield model
     finally:
         _put(model, own)
-
-
-def capture_refs(model) -> SavedState:
-    o = model.openings
-    return SavedState(model.store, model.time, model.step_count, model.last_dt, model.stats,
-                      None if o is None else o.totals)
 
 
 def _put(model, s: SavedState) -> None:

@@ -392,33 +392,26 @@ class Simulation:
         st = m.store
         flags = np.stack([bad_nan, bad_rho, bad_out]).astype(np.int8)[:, bad]
         parts = self.comm.gather((st.positions[:, bad], st.velocities[:, bad], st["rho"][bad], st.ids[bad], flags))
-        store, t, step = good.store, good.time, good.step
-        now = (m.time, m.step_count)
-        m.time, m.step_count = t, step
-        v = self._view(store=store)  # collective
-        m.time, m.step_count = now
-        if parts is None:
-            return
-        folder.mkdir(parents=True, exist_ok=True)
-        cat = lambda k: np.concatenate([p[k] for p in parts], axis=-1)  # noqa: E731
-        pos, vel, rho, ids, fl = cat(0), cat(1), cat(2), cat(3), cat(4)
-        write_vtkhdf(folder / "offending_particles.vtkhdf", np.nan_to_num(pos.T),
-                     {"velocity": vel.T, "density": rho, "global_id": ids, "nan": fl[0],
-                      "density_out_of_band": fl[1], "outside_domain": fl[2]}, time=now[0])
-        if v is self.model:  # serial: write the good state through the model itself
-            saved = (m.store, m.time, m.step_count)
-            m.store, m.time, m.step_count = store, t, step
-        self.snapshot(folder / "last_good_state.vtkhdf", m=v)
-        arrays, attrs = model_arrays(v)
-        attrs.update(n_out=n_out, case=self.config.case, config_toml=self.config.to_toml(),
-                     problem_digest=self.config.problem_digest(), threads=_threads())
-        write_checkpoint(folder / "last_good_state.h5", arrays, attrs)
-        write_text_atomic(folder / "README.txt", f"{exc}\n\noffending_particles.vtkhdf: the particles that "
-                          "tripped the guard, one step after\nlast_good_state.vtkhdf / last_good_state.h5: the state "
-                          f"at t = {t:.6g} s (step {step}), a snapshot for ParaView and a checkpoint\n"
-                          "for `shipsph run ... --resume failure/last_good_state.h5`.\n")
-        if v is self.model:
-            m.store, m.time, m.step_count = saved
+        t_bad = m.time
+        with swapped_in(m, good):  # the model holds the last good state inside the block
+            v = self._view()  # collective
+            if parts is None:
+                return
+            folder.mkdir(parents=True, exist_ok=True)
+            cat = lambda k: np.concatenate([p[k] for p in parts], axis=-1)  # noqa: E731
+            pos, vel, rho, ids, fl = cat(0), cat(1), cat(2), cat(3), cat(4)
+            write_vtkhdf(folder / "offending_particles.vtkhdf", np.nan_to_num(pos.T),
+                         {"velocity": vel.T, "density": rho, "global_id": ids, "nan": fl[0],
+                          "density_out_of_band": fl[1], "outside_domain": fl[2]}, time=t_bad)
+            self.snapshot(folder / "last_good_state.vtkhdf", m=v)
+            arrays, attrs = model_arrays(v)
+            attrs.update(n_out=n_out, case=self.config.case, config_toml=self.config.to_toml(),
+                         problem_digest=self.config.problem_digest(), threads=_threads())
+            write_checkpoint(folder / "last_good_state.h5", arrays, attrs)
+            write_text_atomic(folder / "README.txt", f"{exc}\n\noffending_particles.vtkhdf: the particles that "
+                              "tripped the guard, one step after\nlast_good_state.vtkhdf / last_good_state.h5: the "
+                              f"state at t = {good.time:.6g} s (step {good.step}), a snapshot for ParaView and a "
+                              "checkpoint\nfor `shipsph run ... --resume failure/last_good_state.h5`.\n")
 
     # -- signals -------------------------------------------------------------------------
     def _install_signal_handlers(self):
