@@ -17,8 +17,9 @@ venv: $(BIN)/shipsph
 run: venv
 	$(BIN)/shipsph run dambreak3d --out $(OUT) --figure
 
+# one worker per core (at most 4), tests handed out in file order and stolen by an idle worker
 test: venv
-	$(BIN)/python -m pytest -m "not slow" -q
+	$(BIN)/python -m pytest -m "not slow" -q -n auto --maxprocesses 4 --dist worksteal
 
 test-all: venv
 	$(BIN)/python -m pytest -q

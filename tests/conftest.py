@@ -2,7 +2,16 @@
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
+
+# Under pytest-xdist (`make test` runs one worker per core) each worker gets its share of the
+# cores, so the workers' threads do not oversubscribe them. Set before anything imports numba;
+# results do not depend on the thread count (tests/test_mpi.py checks that bit for bit).
+if os.environ.get("PYTEST_XDIST_WORKER") and "NUMBA_NUM_THREADS" not in os.environ:
+    _cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count() or 1
+    _workers = int(os.environ.get("PYTEST_XDIST_WORKER_COUNT", "1"))
+    os.environ["NUMBA_NUM_THREADS"] = str(max(1, _cores // _workers))
 
 import pytest
 

@@ -134,7 +134,7 @@ class CachedKernel:
             return
         cache = d._cache
         if getattr(cache, "_enabled", False) and hasattr(cache, "_cache_file"):
-            with _compile_lock(cache._cache_path):
+            with _compile_lock(cache._cache_file._index_path):
                 detail = ""
                 for _ in range(2):  # a second try if another process rewrote the index meanwhile
                     if _in_cache(d, sig):
@@ -156,12 +156,17 @@ def _in_cache(dispatcher, sig: tuple) -> bool:
 
 
 @contextmanager
-def _compile_lock(directory: str):
-    """Serialise cache writes across processes (MPI ranks, test subprocesses) where possible."""
+def _compile_lock(index_path: str):
+    """Serialise the compilation of one kernel across processes (MPI ranks, test workers).
+
+    One lock per kernel (beside its cache index), not per folder: processes that need different
+    kernels compile them at the same time, and one that needs a kernel being compiled waits and
+    then loads it instead of compiling it again.
+    """
     try:
         import fcntl
-        os.makedirs(directory, exist_ok=True)
-        fh = open(os.path.join(directory, ".shipsph-compile.lock"), "a")
+        os.makedirs(os.path.dirname(index_path), exist_ok=True)
+        fh = open(index_path + ".lock", "a")
     except (ImportError, OSError):
         yield
         return
