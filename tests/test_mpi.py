@@ -92,7 +92,7 @@ for call in range(8):
     history.append(counts())
 if comm.rank == 0:
     json.dump({{"history": history, "bounds": m.domain.slabs.bounds.tolist(),
-               "seconds": m.balance_seconds}}, open("{tmp_path / 'balance.json'}", "w"))
+               "seconds": m.balancer.seconds}}, open("{tmp_path / 'balance.json'}", "w"))
 ''')
     env = dict(os.environ, NUMBA_NUM_THREADS="1")
     res = subprocess.run([MPIEXEC, "-n", "4", sys.executable, str(script)], capture_output=True, text=True,

@@ -180,10 +180,10 @@ def _failing_checkpoint_writer(fail_on: int, how: str):
 def test_a_full_disk_stops_the_run_with_exit_3_and_the_last_checkpoint_resumes_bit_for_bit(
         reference, tmp_path, monkeypatch, capsys):
     from shipsph.cli.main import main
-    from shipsph.simulation import runner
+    from shipsph.simulation import writers
 
     out = tmp_path / "full"
-    monkeypatch.setattr(runner, "write_checkpoint", _failing_checkpoint_writer(3, "enospc"))
+    monkeypatch.setattr(writers, "write_checkpoint", _failing_checkpoint_writer(3, "enospc"))
     code = main(["run", *CASE, "--out", str(out), "--set", "run.checkpoint_every=200"])
     err = capsys.readouterr().err
     assert code == 3, err
@@ -201,8 +201,8 @@ def test_a_full_disk_stops_the_run_with_exit_3_and_the_last_checkpoint_resumes_b
 
 def test_a_process_killed_while_it_writes_a_checkpoint_resumes_from_the_one_before(reference, tmp_path):
     out = tmp_path / "killed_in_write"
-    script = ("import sys; sys.path.insert(0, %r); import test_restart as t; from shipsph.simulation import runner; "
-              "runner.write_checkpoint = t._failing_checkpoint_writer(3, 'kill'); from shipsph.cli.main import main; "
+    script = ("import sys; sys.path.insert(0, %r); import test_restart as t; from shipsph.simulation import writers; "
+              "writers.write_checkpoint = t._failing_checkpoint_writer(3, 'kill'); from shipsph.cli.main import main; "
               "sys.exit(main(sys.argv[1:]))") % str(__import__("pathlib").Path(__file__).parent)
     proc = subprocess.run([sys.executable, "-c", script, "run", *CASE, "--out", str(out),
                            "--set", "run.checkpoint_every=200"], capture_output=True, text=True)
@@ -227,6 +227,18 @@ def test_a_finished_run_extended_gives_the_straight_run_bit_for_bit(reference, t
     extended run takes the steps of the straight one."""
     out = tmp_path / f"extended_{t_short}"
     short = subprocess.run(_cmd("--out", str(out), "--set", f"run.t_end={t_short}"), capture_output=True, text=True)
+    assert short.returncode == 0, short.stderr
+    res = subprocess.run(_cmd("--out", str(out), "--resume", "auto"), capture_output=True, text=True)
+    assert res.returncode == 0 and "resumed from" in res.stderr, res.stderr
+    same_outputs(reference, out)
+
+
+def test_a_run_stopped_by_max_steps_and_resumed_gives_the_straight_run_bit_for_bit(reference, tmp_path):
+    """run.max_steps ends a run off the output grid with a last row and snapshot; they are not
+    outputs of the schedule (counted, they moved every later output time of the resumed run by
+    one interval), and the resumed run writes that output at its own time in their place."""
+    out = tmp_path / "max_steps"
+    short = subprocess.run(_cmd("--out", str(out), "--set", "run.max_steps=333"), capture_output=True, text=True)
     assert short.returncode == 0, short.stderr
     res = subprocess.run(_cmd("--out", str(out), "--resume", "auto"), capture_output=True, text=True)
     assert res.returncode == 0 and "resumed from" in res.stderr, res.stderr

@@ -18,6 +18,7 @@ owner, their source or the buffer rule (``boundaries.openings``).
 
 from __future__ import annotations
 
+import copy
 import math
 import time
 from collections import defaultdict
@@ -39,7 +40,7 @@ from shipsph.boundaries import (
 from shipsph.boundaries.normal_flux import GammaTable
 from shipsph.integrate import RK4
 from shipsph.neighbours import CellGrid, build_cell_list
-from shipsph.parallel import SerialComm, Slabs
+from shipsph.parallel import LoadBalancer, SerialComm, initial_slabs
 from shipsph.parallel.halo import DistributedParticles
 from shipsph.particles import FLUID, INFLOW, OUTFLOW, ParticleStore, owned
 from shipsph.physics import (
@@ -87,8 +88,20 @@ class StepStats:
 
 
 class Model:
+    """Built complete by its constructor: ``openings`` (a channel's inflow/outflow buffers,
+    ``boundaries.OpenBoundaries``), ``forcing`` (external body-force fields, each with
+    ``.accelerations(t, pos (3, k), vel (3, k)) -> (3, k)``) and ``profile`` (a half hull's
+    centre-plane profile, ``geometry.CentrePlaneProfile``: the clamp and the penetration count
+    ignore the wall elements behind it; with ``options.block_pairs`` the sums drop the pairs
+    through it) are arguments, nothing is attached afterwards. The run's state beside the
+    particles (time, step, counters) goes in and out through ``state_dict``/``load_state``."""
+
+    # per-rank counters of ``state_dict``: the run's total is their sum over the ranks
+    SUMMED = ("clamp_events",)
+
     def __init__(self, store: ParticleStore, scheme: SchemeParams, walls: WallElements | None,
-                 wall_options: WallOptions, grid: CellGrid, options: ModelOptions):
+                 wall_options: WallOptions, grid: CellGrid, options: ModelOptions, *, openings=None,
+                 forcing=(), profile=None):
         self.store = store
         self.scheme = scheme
         self.kernel = scheme.kernel
@@ -109,67 +122,85 @@ class Model:
         self.mirror = MirrorPlane(0.0) if options.symmetry_plane else None
         self.targets = np.zeros(0, dtype=np.int64)
         self.ghosts = self.ghost_src = np.zeros(0, dtype=np.int64)
-        self.openings = None  # OpenBoundaries of a channel (inflow/outflow buffers)
+        self.openings = openings
         self.inflow = self.outflow = np.zeros(0, dtype=np.int64)
-        self.forcing: list = []  # external body-force fields: .accelerations(t, pos (3, k), vel (3, k)) -> (3, k)
-        # a half hull's centre-plane profile (geometry.profile): the clamp and the penetration count
-        # ignore the wall elements behind it; with options.block_pairs the sums drop the pairs through it
-        self.profile = None
+        self.forcing = tuple(forcing)
+        self.profile = profile
         self._skin_limit2 = (0.5 * options.skin * self.kernel.radius) ** 2
         # the largest displacement of any particle (all ranks) since the cell list was built:
         # the passes prune their strips at R + moved instead of the skin bound
         self.moved = 0.0
         self.comm = SerialComm()
         self.domain: DistributedParticles | None = None
-        self.balance_threshold = 0.1
-        self.balance_every = 0
-        self.balance_by = "particles"
-        self._compute_mark = 0.0
-        self.balance_seconds = 0.0
+        self.balancer = LoadBalancer()
         self.timing: dict[str, float] = defaultdict(float)  # wall seconds by phase (benchmarks)
         self._alloc(store.data.shape[1])
         self.last_dt = math.nan
+        self.drop_ghosts()  # index the targets and the buffers
+
+    # -- the run's state beside the particles ---------------------------------------------
+    def state_dict(self) -> dict:
+        """Time, step count and every counter, the openings' totals included (plain numbers):
+        what a checkpoint holds beside the particles, what the failure dump falls back to and
+        what the MPI replica is given. The walls are not in it: they follow from the case."""
+        s = self.stats
+        state = {"time": self.time, "step": self.step_count, "last_dt": self.last_dt,
+                 "next_gid": self.store.next_gid, "clamp_events": s.clamp_events,
+                 "skin_retries": s.skin_retries, "steps": s.steps}
+        if self.openings is not None:
+            state.update(self.openings.state_dict())
+        return state
+
+    def load_state(self, state: dict) -> None:
+        self.time, self.step_count = float(state["time"]), int(state["step"])
+        self.last_dt = float(state["last_dt"])
+        self.store.next_gid = int(state["next_gid"])
+        self.stats = StepStats(int(state["clamp_events"]), int(state["skin_retries"]), int(state["steps"]))
+        if self.openings is not None:
+            self.openings.load_state(state)
+
+    def summed_keys(self) -> tuple[str, ...]:
+        """The keys of ``state_dict`` that are per-rank counters (the total is their sum)."""
+        return self.SUMMED + (() if self.openings is None else self.openings.summed_keys())
+
+    def global_state(self) -> dict:
+        """``state_dict`` of the whole run (collective under MPI): the per-rank counters summed
+        over the ranks, ``next_gid`` the largest."""
+        state = self.state_dict()
+        if self.comm.size > 1:
+            for key in self.summed_keys():
+                state[key] = self.comm.allreduce(state[key], "sum")
+            state["next_gid"] = self.comm.allreduce(state["next_gid"], "max")
+        return state
+
+    def replica(self, store: ParticleStore) -> "Model":
+        """A serial model of the same case holding ``store``: what outputs measure and write
+        (every rank's particles gathered, or a copy), so that measuring never changes the model
+        that runs. Give it the run's state with ``load_state(global_state())``."""
+        openings = None if self.openings is None else copy.copy(self.openings)
+        return Model(store, self.scheme, self.walls, self.wall_options, self.grid, self.options,
+                     openings=openings, forcing=self.forcing, profile=self.profile)
 
     # -- distribution over MPI ranks ---------------------------------------------------
-    def distribute(self, comm, balance_every: int = 0, threshold: float = 0.1, balance_by: str = "particles") -> None:
+    def distribute(self, comm, balancer: LoadBalancer | None = None) -> None:
         """Keep this rank's slab of a model every rank built whole (METHOD 8.1). Slabs start
-        balanced by particle count; ``balance_every`` > 0 runs the diffusive balancer on
-        ``balance_by`` ("particles" or measured "time")."""
+        balanced by particle count; ``balancer`` (parallel.LoadBalancer) moves them later."""
         self.comm = comm
-        self.balance_every, self.balance_threshold, self.balance_by = balance_every, threshold, balance_by
+        self.balancer = balancer or LoadBalancer()
         if comm.size == 1:
             self.domain = None
             return
-        nx = self.grid.shape[0]
         ix = self.grid.cell_coords(self.store.positions)[0]
-        slabs = Slabs(nx, comm.size, comm.rank, self.grid.reach).balanced(np.bincount(ix, minlength=nx))
+        slabs = initial_slabs(comm, ix, self.grid.shape[0], self.grid.reach)
         self.store.keep(slabs.owner(ix) == comm.rank)
         self.domain = DistributedParticles(comm, slabs)
 
-    def plane_histogram(self, weight: float = 1.0) -> np.ndarray:
-        """Owned particles per x cell plane times ``weight`` (this rank's cost per particle),
-        summed over the ranks."""
-        nx = self.grid.shape[0]
-        local = np.bincount(self.grid.cell_coords(self.store.positions)[0], minlength=nx) * float(weight)
-        return self.comm.allreduce(local, "sum")
-
     def balance(self) -> None:
-        """One call of the diffusive load balancer; particles move at the next migration.
-
-        With ``balance_by == "time"`` a plane's load is its particles times the compute
-        seconds per particle its owner measured since the last call (halo waits excluded):
-        near walls a particle costs several times more than in the bulk. The decomposition
-        then depends on timings, the answer does not (it is the same on any decomposition)."""
+        """One call of the load balancer (collective); particles move at the next migration."""
         t0 = time.perf_counter()
+        compute = self.timing["rates"] - self.timing["halo_refresh"]
         d = self.domain
-        weight = 1.0
-        if self.balance_by == "time":
-            compute = self.timing["rates"] - self.timing["halo_refresh"]
-            spent, self._compute_mark = compute - self._compute_mark, compute
-            ready = self.comm.allreduce(int(spent > 0.0 and self.store.n > 0), "min")
-            weight = spent / max(self.store.n, 1) if ready else 1.0
-        d.slabs = d.slabs.diffused(self.plane_histogram(weight), self.balance_threshold)
-        self.balance_seconds += time.perf_counter() - t0
+        d.slabs = self.balancer.balance(self.comm, d.slabs, self.grid.cell_coords(self.store.positions)[0], compute)
         self.timing["balance"] += time.perf_counter() - t0
 
     def gather(self, root: int = 0):
@@ -376,7 +407,7 @@ class Model:
             t0 = time.perf_counter()
             self.openings.exchange(self.store, self.time)
             self.timing["openings"] += time.perf_counter() - t0
-        if self.domain is not None and self.balance_every and self.step_count % self.balance_every == 0:
+        if self.domain is not None and self.balancer.due(self.step_count):
             self.balance()
         o = self.options
         if o.clamp and self.walls.n:
@@ -394,9 +425,16 @@ class Model:
 
     # -- derived fields for output and diagnostics ---------------------------------------
     def refresh_derived(self) -> None:
-        """Recompute p, V, gamma, lambda_min for the current state (for output)."""
+        """Recompute p, V, gamma, lambda_min for the current state (for output). The passes
+        compute gamma and lambda_min for the targets only: the buffer particles get 1 and NaN
+        (not whatever an earlier particle left in those slots)."""
         self.prepare()
         self.rates(self.time, self.state, np.empty_like(self.state))
+        n = self.store.n
+        others = np.ones(n, dtype=bool)
+        others[self.targets] = False
+        self.gamma[:n][others] = 1.0
+        self.lmin[:n][others] = np.nan
         self.drop_ghosts(derived=True)
 
     def body_forces(self, method: str = "pressure") -> np.ndarray:

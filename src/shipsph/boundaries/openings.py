@@ -158,11 +158,15 @@ class OpenBoundaries:
         return out
 
     # -- checkpoints ---------------------------------------------------------------------
-    def state_attrs(self) -> dict:
+    def state_dict(self) -> dict:
+        """The totals, for the model's ``state_dict`` (per-rank counters: see ``summed_keys``)."""
         return {f"openings_{k}": float(v) for k, v in zip(self.TOTALS, self.totals)}
 
-    def restore_attrs(self, attrs: dict) -> None:
-        self.totals = np.array([float(attrs.get(f"openings_{k}", 0.0)) for k in self.TOTALS])
+    def load_state(self, state: dict) -> None:
+        self.totals = np.array([float(state.get(f"openings_{k}", 0.0)) for k in self.TOTALS])
+
+    def summed_keys(self) -> tuple[str, ...]:
+        return tuple(f"openings_{k}" for k in self.TOTALS)
 
 
 def fluid_volume(store) -> float:

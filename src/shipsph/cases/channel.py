@@ -32,9 +32,9 @@ from shipsph.cases.common import (
     G,
     RHO0,
     Fluid,
-    build_model,
     case_layers,
     lattice_unit,
+    model_parts,
     support_radius,
     time_unit,
     whole,
@@ -89,9 +89,10 @@ def relaxation_length(length: float, upstream: float, unit: float, unit_name: st
     return length * unit
 
 
-def stream_model(cfg: Config, ch: Channel, body=None):
-    """The model of a channel with its inflow/outflow buffers (``model.openings`` set);
-    ``body``: a closed hull mesh in the fluid region (walls of body 1, the water filled around it)."""
+def stream_model(cfg: Config, ch: Channel, body=None, forcing=()):
+    """The model of a channel with its inflow/outflow buffers (``model.openings``);
+    ``body``: a closed hull mesh in the fluid region (walls of body 1, the water filled around it);
+    ``forcing``: body-force fields added after the inflow relaxation zone's."""
     nc = cfg.numerics
     dim, dx = ch.dim, ch.dx
     radius = support_radius(nc, dx, dim)
@@ -124,10 +125,10 @@ def stream_model(cfg: Config, ch: Channel, body=None):
     if ch.symmetry:
         walls = MirrorPlane(0.0).half_walls(walls, radius * (1.0 + nc.skin), scale=ch.length)
     u_ref = max(ch.speed, math.sqrt(G * ch.depth))
-    model = build_model(cfg, dim=dim, dx=dx, fluid=Fluid(fluid, ch.depth, vel, movable, spacing), tank_mesh=None, walls=walls,
-                        domain_lo=[-lb, y_lo, 0.0], domain_hi=[ch.length + lb, y_hi, ch.wall_height],
+    parts = model_parts(cfg, dim=dim, dx=dx, fluid=Fluid(fluid, ch.depth, vel, movable, spacing), tank_mesh=None,
+                        walls=walls, domain_lo=[-lb, y_lo, 0.0], domain_hi=[ch.length + lb, y_hi, ch.wall_height],
                         u_ref=u_ref, symmetry_plane=ch.symmetry and dim == 3, hull=body)
-    sp, st = model.scheme, model.store
+    sp, st = parts.scheme, parts.store
     # the buffers: the fluid lattice continued through them; outflow ids first, the inflow
     # slots last (the copies that replace converted inflow particles count on from there)
     for kind, lo in ((OUTFLOW, ch.length), (INFLOW, -lb)):
@@ -136,13 +137,13 @@ def stream_model(cfg: Config, ch: Channel, body=None):
         ids = st.add(pos, [u0, 0.0, 0.0], rho, rho * spacing**dim, kind=kind)
     layer = inflow_layers(pos[:, 2])
     level = ch.depth if ch.outflow == "level" else None
-    model.openings = OpenBoundaries(Stream(ch.speed, ch.ramp_time), 0.0, ch.length, lb, ids.size, sp.rho0, sp.c0,
-                                    outflow_level=level, gravity=G, first_slot=int(ids[0]), slot_layer=layer)
+    openings = OpenBoundaries(Stream(ch.speed, ch.ramp_time), 0.0, ch.length, lb, ids.size, sp.rho0, sp.c0,
+                              outflow_level=level, gravity=G, first_slot=int(ids[0]), slot_layer=layer)
+    forcing = list(forcing)
     if ch.relaxation > 0.0 and nc.inflow_relaxation_rate > 0.0:
         rate = nc.inflow_relaxation_rate * math.sqrt(G / ch.depth)
-        model.forcing.append(RelaxationZone(0.0, min(ch.relaxation, ch.length), rate))
-    model.drop_ghosts()  # index the buffers
-    return model
+        forcing.insert(0, RelaxationZone(0.0, min(ch.relaxation, ch.length), rate))
+    return parts.model(openings=openings, forcing=forcing)
 
 
 def stream_probes(ch: Channel, model) -> dict:
@@ -252,10 +253,9 @@ def _kelvin(cfg: Config, dim: int) -> Simulation:
                  dim == 3, U, g.ramp_time * lam / U,
                  relaxation=relaxation_length(g.inflow_relaxation, g.upstream, lam, "wavelengths", "patch"),
                  layers=layers)
-    model = stream_model(cfg, ch)
     patch = PressurePatch(g.p0 * RHO0 * G * g.b, g.b, x_patch, 0.0, H - 4 * dx, H - 2 * dx, RHO0, dim,
                           ramp_time=ch.ramp_time)
-    model.forcing.append(patch)
+    model = stream_model(cfg, ch, forcing=[patch])
     probes = stream_probes(ch, model)
     y_track = [0.5 * dx] if dim == 3 else [0.0]
     probes["eta_patch"] = lambda m: float(elevation(m, [x_patch], y_track, H).ravel()[0])

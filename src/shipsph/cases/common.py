@@ -38,9 +38,32 @@ class Fluid:
     spacing: np.ndarray | None = None
 
 
-def build_model(cfg: Config, *, dim: int, dx: float, fluid: Fluid, tank_mesh, domain_lo, domain_hi,
-                u_ref: float, walls=None, symmetry_plane: bool = False, hull=None) -> Model:
-    """Assemble the model. u_ref [m/s]: reference velocity, c0 = numerics.c0_factor * u_ref;
+@dataclass
+class ModelParts:
+    """Everything a Model is made of, before it is made: a case adds what it needs (a channel
+    its buffer particles) and then builds the model complete with ``model(...)``."""
+
+    store: ParticleStore
+    scheme: SchemeParams
+    walls: object
+    wall_options: WallOptions
+    grid: CellGrid
+    options: ModelOptions
+    profile: object = None
+
+    def model(self, openings=None, forcing=()) -> Model:
+        return Model(self.store, self.scheme, self.walls, self.wall_options, self.grid, self.options,
+                     openings=openings, forcing=forcing, profile=self.profile)
+
+
+def build_model(cfg: Config, **parts) -> Model:
+    """The model of ``model_parts(cfg, **parts)``, with neither openings nor forcing."""
+    return model_parts(cfg, **parts).model()
+
+
+def model_parts(cfg: Config, *, dim: int, dx: float, fluid: Fluid, tank_mesh, domain_lo, domain_hi,
+                u_ref: float, walls=None, symmetry_plane: bool = False, hull=None) -> ModelParts:
+    """Assemble the model's parts. u_ref [m/s]: reference velocity, c0 = numerics.c0_factor * u_ref;
     ``walls`` (WallElements) replaces the elements made from ``tank_mesh``; ``hull``: a closed
     mesh crossing the symmetry plane, whose centre-plane profile blocks the pairs through it
     (METHOD 2.4 R3): the clamp always ignores the elements behind it, the sums with
@@ -79,9 +102,8 @@ def build_model(cfg: Config, *, dim: int, dx: float, fluid: Fluid, tank_mesh, do
                            ramp_time=su.ramp_time, damping_time=su.damping_time, damping_rate=su.damping_rate,
                            symmetry_plane=symmetry_plane, block_pairs=nc.centre_plane_blocking,
                            precision=nc.precision)
-    model = Model(store, scheme, walls, WallOptions(gamma=nc.gamma, visibility=vis), grid, options)
-    model.profile = profile
-    return model
+    return ModelParts(store, scheme, walls,
+                      WallOptions(gamma=nc.gamma, visibility=vis), grid, options, profile)
 
 
 def support_radius(nc, dx: float, dim: int) -> float:

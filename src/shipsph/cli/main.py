@@ -158,7 +158,7 @@ def _run(args) -> int:
         from shipsph.io.figures import plot_particles
 
         path = out / "final_state.png"
-        plot_particles(sim._replica or sim.model, path, title=f"{cfg.case}, t = {sim.model.time:.3f} s")
+        plot_particles(result.view or sim.model, path, title=f"{cfg.case}, t = {sim.model.time:.3f} s")
         print(f"figure: {path}", file=sys.stderr)
     return 0
 

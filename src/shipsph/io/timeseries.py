@@ -10,11 +10,12 @@ from shipsph.files import write_text_atomic
 
 class CsvWriter:
     """keep_rows: continue an existing file after its first ``keep_rows`` data rows
-    (a resumed run); the header must match ``columns``."""
+    (a resumed run); the header must match ``columns``; ``last_kept`` is then its last row kept."""
 
     def __init__(self, path, columns, keep_rows: int | None = None):
         self.path = Path(path)
         self.columns = list(columns)
+        self.last_kept: dict | None = None  # the last row kept of the file continued (column -> text)
         header = ",".join(self.columns) + "\n"
         if keep_rows is None or not self.path.is_file():
             self._fh = self.path.open("w", buffering=1)
@@ -24,6 +25,8 @@ class CsvWriter:
         if not lines or lines[0] != header:
             raise ValueError(f"{self.path}: columns differ from this run's; cannot continue it")
         write_text_atomic(self.path, "".join(lines[: 1 + keep_rows]))
+        if keep_rows > 0 and len(lines) > 1:
+            self.last_kept = dict(zip(self.columns, lines[min(keep_rows, len(lines) - 1)].rstrip("\n").split(",")))
         self._fh = self.path.open("a", buffering=1)
 
     def write(self, row: dict) -> None:

@@ -1,5 +1,6 @@
-"""The time loop: schedules, outputs, checkpoints, guards, monitoring."""
+"""The time loop: schedules, outputs, checkpoints, guards, monitoring, user callbacks."""
 
-from shipsph.simulation.runner import OutputError, RunInterrupted, RunResult, Simulation, SimulationError
+from shipsph.simulation.errors import CallbackError, OutputError, RunInterrupted, SimulationError
+from shipsph.simulation.runner import RunResult, Simulation
 
-__all__ = ["Simulation", "SimulationError", "OutputError", "RunInterrupted", "RunResult"]
+__all__ = ["Simulation", "SimulationError", "OutputError", "RunInterrupted", "CallbackError", "RunResult"]
