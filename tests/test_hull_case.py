@@ -34,8 +34,8 @@ def test_vertical_force_on_the_hull_at_rest_is_its_buoyancy(hull_case):
     assert abs(f[0]) < 1e-3 * sim.buoyancy  # fore-aft symmetric hull: no surge force
 
 
-def test_symmetric_and_full_domain_forces_agree():
-    half = cases.build("hullstatic", FAST)
+def test_symmetric_and_full_domain_forces_agree(hull_case):
+    half = hull_case
     full = cases.build("hullstatic", FAST + ["geometry.symmetry=false"])
     fh, ff = half.model.body_forces()[1], full.model.body_forces()[1]
     assert 2 * fh[2] == pytest.approx(ff[2], rel=0.01)
@@ -59,14 +59,15 @@ def test_bad_hull_inputs_are_refused(tmp_path):
         cases.build("hullstatic", FAST + ["geometry.beam=0.5"])
 
 
-def test_wigley_vertical_force_stays_its_buoyancy_while_the_water_settles():
-    """The issue's 2 % on F_z, over 5 sqrt(H/g) of the run at T/dx = 4 (measured 0.999-1.016,
-    levelling off at 1.016 by 15 sqrt(H/g)).
+@pytest.mark.parametrize("units", [3, pytest.param(5, marks=pytest.mark.slow)])
+def test_wigley_vertical_force_stays_its_buoyancy_while_the_water_settles(units):
+    """The issue's 2 % on F_z, over 3 (slow: 5) sqrt(H/g) of the run at T/dx = 4 (measured
+    0.999-1.016 over 5, levelling off at 1.016 by 15 sqrt(H/g)).
     With the lattice hole dx/2 wider than the hull (the fill's former clearance) F_z rose to
-    1.054 by t = 0.34 s: the water next to the hull sank and its pressure rose."""
+    1.054 by t = 0.34 s, 3 sqrt(H/g): the water next to the hull sank and its pressure rose."""
     import math
 
-    sim = cases.build("hullstatic", FAST + [f"run.t_end={5 * math.sqrt(0.125 / 9.81)}"])
+    sim = cases.build("hullstatic", FAST + [f"run.t_end={units * math.sqrt(0.125 / 9.81)}"])
     res = sim.run(None)
     assert np.abs(res.column("fz_over_buoyancy") - 1).max() < 0.02
     assert np.all(res.column("inside_hull") == 0)
@@ -91,11 +92,14 @@ def test_wigley_in_still_water_stays_at_rest():
     assert res.column("p_err_rms")[late].max() < 0.01 and res.column("p_err_max")[late].max() < 0.05
 
 
-def test_submerged_box_at_rest_feels_its_buoyancy(tmp_path):
+@pytest.mark.parametrize("t_end", [0.1, pytest.param(0.3, marks=pytest.mark.slow)])
+def test_submerged_box_at_rest_feels_its_buoyancy(tmp_path, t_end):
     """Issue 6: the force on a submerged box at rest is its buoyancy within 2 % (and stays so
-    while the water settles). Box 0.2 x 0.1 x 0.05 m, its top 0.04 m under the surface, dx = 1 cm
-    (the box 5 dx high), half tank with the symmetry plane, the case's 60 packing sweeps (without
-    them the lattice's truncated supports at the box's edges give 0.87-1.20 rho g V while it settles)."""
+    while the water settles: 0.1 s, 0.75 sqrt(H/g), in the quick suite, 0.3 s in the slow one;
+    the walls are two thirds of a step here). Box 0.2 x 0.1 x 0.05 m, its top 0.04 m under the
+    surface, dx = 1 cm (the box 5 dx high), half tank with the symmetry plane, the case's 60 packing
+    sweeps (without them the lattice's truncated supports at the box's edges give 0.87-1.20 rho g V
+    while it settles)."""
     import math
 
     from shipsph.geometry import box_mesh, write_stl
@@ -104,8 +108,8 @@ def test_submerged_box_at_rest_feels_its_buoyancy(tmp_path):
     sim = cases.build("hullstatic", [f"geometry.hull={tmp_path / 'box.stl'}", "geometry.length=0.2",
                                      "geometry.draft=0.09", "geometry.submerged=true", "geometry.depth=2.0",
                                      "geometry.tank_length=2.5", "geometry.tank_half_width=0.5",
-                                     "geometry.draft_over_dx=9", "run.t_end=0.3",
-                                     "run.output_interval=0.05", "run.progress=false"])
+                                     "geometry.draft_over_dx=9", f"run.t_end={t_end}",
+                                     f"run.output_interval={t_end / 6}", "run.progress=false"])
     assert sim.displaced_volume == pytest.approx(0.2 * 0.05 * 0.05, rel=1e-9)  # the half box, all of it
     res = sim.run(None)
     f = res.column("fz_over_buoyancy")
