@@ -34,12 +34,16 @@ def test_vertical_force_on_the_hull_at_rest_is_its_buoyancy(hull_case):
     assert abs(f[0]) < 1e-3 * sim.buoyancy  # fore-aft symmetric hull: no surge force
 
 
-def test_symmetric_and_full_domain_forces_agree(hull_case):
-    half = hull_case
-    full = cases.build("hullstatic", FAST + ["geometry.symmetry=false"])
+def test_symmetric_and_full_domain_forces_agree():
+    """The half hull with its mirror images feels half the full hull's force. On the lattice as
+    built (unpacked: packing the full domain is not exactly symmetric, which allowed only 1 %)
+    the two particle sets are mirror images, so the forces agree to round-off (measured 6e-16)."""
+    unpacked = FAST + ["startup.pack_iterations=0"]
+    half = cases.build("hullstatic", unpacked)
+    full = cases.build("hullstatic", unpacked + ["geometry.symmetry=false"])
     fh, ff = half.model.body_forces()[1], full.model.body_forces()[1]
-    assert 2 * fh[2] == pytest.approx(ff[2], rel=0.01)
-    assert abs(ff[1]) < 1e-3 * ff[2]  # port and starboard balance
+    assert 2 * fh[2] == pytest.approx(ff[2], rel=1e-9)
+    assert abs(ff[1]) < 1e-12 * ff[2]  # port and starboard balance
 
 
 def test_bad_hull_inputs_are_refused(tmp_path):
