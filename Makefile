@@ -17,12 +17,14 @@ venv: $(BIN)/shipsph
 run: venv
 	$(BIN)/shipsph run dambreak3d --out $(OUT) --figure
 
-# one worker per core (at most 4), tests handed out in file order and stolen by an idle worker
+# one pytest worker per core (at most 4), tests handed out in file order and stolen by an idle worker
+WORKERS := -n auto --maxprocesses 4 --dist worksteal
+
 test: venv
-	$(BIN)/python -m pytest -m "not slow" -q -n auto --maxprocesses 4 --dist worksteal
+	$(BIN)/python -m pytest -m "not slow" -q $(WORKERS)
 
 test-all: venv
-	$(BIN)/python -m pytest -q
+	$(BIN)/python -m pytest -q $(WORKERS)
 
 bench: venv
 	$(BIN)/python benchmarks/bench_dambreak3d.py

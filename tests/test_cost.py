@@ -36,7 +36,7 @@ def test_step_estimate_adds_the_parts_and_divides_by_the_threads():
     m = cases.build("dambreak2d", ["geometry.a_over_dx=10", "run.progress=false"]).model
     c = COSTS[2, "mixed"]
     one = step_seconds(m, 1)
-    assert one == 4 * (m.store.n * (c["fluid"] + c["rest"]) + near_wall_count(m) * c["wall"])
+    assert one == pytest.approx(4 * (m.store.n * (c["fluid"] + c["rest"]) + near_wall_count(m) * c["wall"]), rel=1e-12)
     assert step_seconds(m, 2) < one < 2 * step_seconds(m, 2)
 
 

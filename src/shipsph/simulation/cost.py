@@ -21,24 +21,26 @@ from shipsph.geometry.lattice import is_coarse
 from shipsph.particles import FLUID
 
 #: seconds per particle and RK stage on one thread, by (dimension, precision): measured on the
-#: 2-core AMD EPYC (Zen 2, AVX2) of session 8 by benchmarks/calibrate_cost.py (3D: the dam break
-#: at a/dx = 30 and the towing case; 2D: the dam break at a/dx = 80); double: the fluid passes
-#: 1.42x slower (benchmarks/README.md)
+#: 2-core AMD EPYC (Zen 2, AVX2), idle, in session 11 by benchmarks/calibrate_cost.py --steps 20
+#: (3D: the dam break at a/dx = 30 and the towing case, fluid 4.86 / 4.91e-6, wall 4.04 / 3.72e-6,
+#: rest 0.42 / 0.47e-6; 2D: the dam break at a/dx = 80); double: the fluid passes 1.42x slower
+#: (benchmarks/README.md). Session 8's figures, from the same CPU on a shared host, were 20-45 %
+#: higher and overestimated a measured 100-step towing run by 52 %.
 COSTS = {
-    (3, "mixed"): {"fluid": 6.0e-6, "wall": 5.0e-6, "rest": 0.6e-6},
-    (3, "double"): {"fluid": 8.5e-6, "wall": 5.0e-6, "rest": 0.6e-6},
-    (2, "mixed"): {"fluid": 1.5e-6, "wall": 1.8e-6, "rest": 0.16e-6},
-    (2, "double"): {"fluid": 2.1e-6, "wall": 1.8e-6, "rest": 0.16e-6},
+    (3, "mixed"): {"fluid": 4.9e-6, "wall": 3.9e-6, "rest": 0.45e-6},
+    (3, "double"): {"fluid": 7.0e-6, "wall": 3.9e-6, "rest": 0.45e-6},
+    (2, "mixed"): {"fluid": 1.04e-6, "wall": 1.03e-6, "rest": 0.12e-6},
+    (2, "double"): {"fluid": 1.48e-6, "wall": 1.03e-6, "rest": 0.12e-6},
 }
 #: the fluid passes of a coarse target over a fine one's (a 3:2 layered lattice), by dimension:
-#: measured 0.70 by benchmarks/calibrate_cost.py on the Wigley towing case at T/dx = 3 (session 9,
-#: same CPU), far from the 0.30 that 3.4x fewer candidates would give: a target's fixed costs
-#: (its 25 cell strips per pass, their float32 partial sums) do not shrink with the candidates;
-#: 2D assumed alike (not measured)
-COARSE_FLUID = {3: 0.70, 2: 0.70}
-#: speed-up per added thread: 2 threads ran 1.41-1.52x faster than one on that (shared) host
-#: (session 6, on an idle Xeon: 1.9x); a machine of its own does better than this estimate
-PARALLEL_EFFICIENCY = 0.5
+#: measured 0.58 by benchmarks/calibrate_cost.py on the Wigley towing case at its default T/dx = 4
+#: (session 11, same CPU; 0.70 at T/dx = 3 in session 9), far from the 0.30 that 3.4x fewer
+#: candidates would give: a target's fixed costs (its 25 cell strips per pass, their float32
+#: partial sums) do not shrink with the candidates; 2D assumed alike (not measured)
+COARSE_FLUID = {3: 0.58, 2: 0.58}
+#: speed-up per added thread: the towing case ran 1.82x faster on 2 threads than on one on the idle
+#: EPYC (session 11, 100 steps against 20); a shared host gave 1.41-1.52x (session 6)
+PARALLEL_EFFICIENCY = 0.8
 
 
 def near_wall_count(model) -> int:
