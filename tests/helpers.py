@@ -56,7 +56,7 @@ def same_outputs(a: Path, b: Path):
         assert ta == tb
         assert np.array_equal(pa[oa], pb[ob]), entry["name"]
         for k in fa:
-            assert np.array_equal(fa[k][oa], fb[k][ob]), (entry["name"], k)
+            assert np.array_equal(fa[k][oa], fb[k][ob], equal_nan=True), (entry["name"], k)  # NaN: buffer lambda_min
     ca, _ = read_checkpoint(list_checkpoints(a / "checkpoints")[-1])
     cb, _ = read_checkpoint(list_checkpoints(b / "checkpoints")[-1])
     for k in ca:

@@ -18,6 +18,11 @@ BYTES_PER_PARTICLE = 1024
 BYTES_PER_WALL_ELEMENT = 200
 BYTES_PER_PANEL = 200
 
+def planned_bytes(particles: int, wall_elements: int) -> int:
+    """The memory a run of this size plans for at the peak of a step (what ``run`` checks)."""
+    return particles * BYTES_PER_PARTICLE + wall_elements * BYTES_PER_WALL_ELEMENT
+
+
 #: allocations below this are never checked (the check reads /proc/meminfo)
 SMALL = 64 << 20
 

@@ -112,7 +112,8 @@ class Model:
         self.shepard_visibility = 0.5 * options.dx
         self.grid = grid
         self.options = options
-        self.walls.sort_into(grid)
+        if not self.walls.sorted_into(grid):  # the case sorted them for packing; a replica shares them
+            self.walls.sort_into(grid)
         self.gamma_table = GammaTable(self.kernel)
         self.integrator = RK4()
         self.time = 0.0

@@ -38,8 +38,12 @@ class WallElements:
     def n(self) -> int:
         return self.area.size
 
+    def sorted_into(self, grid: CellGrid) -> bool:
+        """True when the elements are sorted by cell on ``grid`` already (``sort_into``)."""
+        return self.cells is not None and self.cells.grid is grid and self.cells.cell.size == self.n
+
     def sort_into(self, grid: CellGrid) -> None:
-        """Sort the elements by cell on ``grid`` (call again after the grid changes)."""
+        """Sort the elements by cell on ``grid`` (call again after the grid or the elements change)."""
         ids = np.arange(self.n, dtype=np.int64)
         perm, self.cells = build_cell_list(grid, self.pos, ids)
         for name in ("pos", "normal", "vel", "corners"):

@@ -192,9 +192,7 @@ def _size_and_cost(sim, cfg) -> dict:
     m = sim.model
     dt = time_step(m.kernel.h_ref, m.scheme.c0, cfg.numerics.cfl, m.scheme.alpha, m.scheme.dim, None)
     steps = math.ceil(cfg.run.t_end / dt)
-    w = m.walls
-    # particle store, work arrays, the float32 block and RK4 buffers (424 + 60 B/particle in 3D) + walls
-    mem = m.store.n * 484 + sum(a.nbytes for a in (w.pos, w.normal, w.area, w.vel, w.corners, w.size))
+    mem = memory.planned_bytes(m.store.n, m.walls.n)  # the peak of a step, the figure `run` checks
     step_s = step_seconds(m, get_threads())  # per-particle costs of a reference machine (simulation/cost.py)
     out = {"particles": m.store.n}
     if getattr(cfg.geometry, "layered", False):
