@@ -163,7 +163,8 @@ def test_a_resolution_beyond_the_machine_is_refused_in_a_second_naming_the_key()
 
 def test_check_at_a_resolution_the_machine_cannot_hold_answers_at_once(monkeypatch, capsys):
     """The reported defect: `check dambreak3d` at a/dx = 400 (1.3e8 particles) had not answered
-    after 60 s. On a machine with 8 GiB free it now refuses before allocating."""
+    after 60 s. On a machine with 8 GiB free it now answers with the size and cost it estimates
+    (cases/size.py) and says that a run would be refused (exit 2)."""
     import time
 
     from shipsph import memory
@@ -173,8 +174,9 @@ def test_check_at_a_resolution_the_machine_cannot_hold_answers_at_once(monkeypat
     t0 = time.perf_counter()
     assert main(["check", "dambreak3d", "--set", "geometry.a_over_dx=400"]) == 2
     assert time.perf_counter() - t0 < 5.0
-    err = capsys.readouterr().err
-    assert "1.28e+08 particles need about 122 GiB, more than the 8 GiB" in err, err
+    cap = capsys.readouterr()
+    assert json.loads(cap.out)["particles"] == 128_000_000  # a column of 400 x 400 x 800 particles
+    assert "1.28e+08 particles and 3.07e+07 wall elements need about 128 GiB, more than the 8 GiB" in cap.err, cap.err
 
 
 def test_run_refuses_a_case_the_memory_cannot_hold_unless_forced(tmp_path, monkeypatch, capsys):

@@ -76,6 +76,11 @@ def require(count: int, bytes_each: int, what: str) -> None:
         raise TooLarge(what, int(count), nbytes, available, _state["sharing"])
 
 
+def sharing() -> int:
+    """The number of processes of this run on this node (``share_among``)."""
+    return _state["sharing"]
+
+
 def share_among(ranks_on_node: int) -> None:
     """The number of processes of this run that share this node's memory."""
     _state["sharing"] = max(1, int(ranks_on_node))

@@ -101,7 +101,7 @@ class Model:
 
     def __init__(self, store: ParticleStore, scheme: SchemeParams, walls: WallElements | None,
                  wall_options: WallOptions, grid: CellGrid, options: ModelOptions, *, openings=None,
-                 forcing=(), profile=None):
+                 forcing=(), profile=None, layers=None):
         self.store = store
         self.scheme = scheme
         self.kernel = scheme.kernel
@@ -127,6 +127,9 @@ class Model:
         self.inflow = self.outflow = np.zeros(0, dtype=np.int64)
         self.forcing = tuple(forcing)
         self.profile = profile
+        # the layered lattice the case was built on (geometry.lattice.Layers; None: uniform): only
+        # a description, the scheme never reads it (the layer is in the masses, METHOD 6)
+        self.layers = layers
         self._skin_limit2 = (0.5 * options.skin * self.kernel.radius) ** 2
         # the largest displacement of any particle (all ranks) since the cell list was built:
         # the passes prune their strips at R + moved instead of the skin bound
@@ -180,7 +183,7 @@ class Model:
         that runs. Give it the run's state with ``load_state(global_state())``."""
         openings = None if self.openings is None else copy.copy(self.openings)
         return Model(store, self.scheme, self.walls, self.wall_options, self.grid, self.options,
-                     openings=openings, forcing=self.forcing, profile=self.profile)
+                     openings=openings, forcing=self.forcing, profile=self.profile, layers=self.layers)
 
     # -- distribution over MPI ranks ---------------------------------------------------
     def distribute(self, comm, balancer: LoadBalancer | None = None) -> None:

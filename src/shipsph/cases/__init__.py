@@ -5,6 +5,6 @@
     sim.run("out/db2d")
 """
 
-from shipsph.cases.registry import build, default_config, list_cases, load_config
+from shipsph.cases.registry import build, default_config, list_cases, load_config, too_large
 
-__all__ = ["build", "default_config", "list_cases", "load_config"]
+__all__ = ["build", "default_config", "list_cases", "load_config", "too_large"]

@@ -111,7 +111,8 @@ def stream_model(cfg: Config, ch: Channel, body=None, forcing=()):
         fluid, spacing = fill_layered_around([0, y_lo, 0], [ch.length, y_hi, ch.depth], layers, dx, ch.depth, (body,))
         # packing relaxes the lattice next to the hull only: at the open ends it would push
         # particles out into the buffers, which the lattice must meet exactly
-        movable = np.isfinite(distance_to_mesh(fluid, body, 2.0 * radius))
+        if cfg.startup.pack_iterations:
+            movable = np.isfinite(distance_to_mesh(fluid, body, 2.0 * radius))
     if len(fluid) == 0:
         raise ConfigError(f"geometry: the channel holds no particles at dx = {dx:g} m.")
     u0 = 0.0 if ch.ramp_time > 0 else ch.speed
@@ -125,7 +126,7 @@ def stream_model(cfg: Config, ch: Channel, body=None, forcing=()):
     if ch.symmetry:
         walls = MirrorPlane(0.0).half_walls(walls, radius * (1.0 + nc.skin), scale=ch.length)
     u_ref = max(ch.speed, math.sqrt(G * ch.depth))
-    parts = model_parts(cfg, dim=dim, dx=dx, fluid=Fluid(fluid, ch.depth, vel, movable, spacing), tank_mesh=None,
+    parts = model_parts(cfg, dim=dim, dx=dx, fluid=Fluid(fluid, ch.depth, vel, movable, spacing, layers), tank_mesh=None,
                         walls=walls, domain_lo=[-lb, y_lo, 0.0], domain_hi=[ch.length + lb, y_hi, ch.wall_height],
                         u_ref=u_ref, symmetry_plane=ch.symmetry and dim == 3, hull=body)
     sp, st = parts.scheme, parts.store

@@ -36,6 +36,7 @@ class Fluid:
     velocities: np.ndarray | None = None
     movable: np.ndarray | None = None
     spacing: np.ndarray | None = None
+    layers: Layers | None = None  # the layered lattice of ``spacing`` (None: uniform)
 
 
 @dataclass
@@ -50,10 +51,11 @@ class ModelParts:
     grid: CellGrid
     options: ModelOptions
     profile: object = None
+    layers: Layers | None = None
 
     def model(self, openings=None, forcing=()) -> Model:
         return Model(self.store, self.scheme, self.walls, self.wall_options, self.grid, self.options,
-                     openings=openings, forcing=forcing, profile=self.profile)
+                     openings=openings, forcing=forcing, profile=self.profile, layers=self.layers)
 
 
 def build_model(cfg: Config, **parts) -> Model:
@@ -103,7 +105,7 @@ def model_parts(cfg: Config, *, dim: int, dx: float, fluid: Fluid, tank_mesh, do
                            symmetry_plane=symmetry_plane, block_pairs=nc.centre_plane_blocking,
                            precision=nc.precision)
     return ModelParts(store, scheme, walls,
-                      WallOptions(gamma=nc.gamma, visibility=vis), grid, options, profile)
+                      WallOptions(gamma=nc.gamma, visibility=vis), grid, options, profile, fluid.layers)
 
 
 def support_radius(nc, dx: float, dim: int) -> float:

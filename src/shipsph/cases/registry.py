@@ -50,8 +50,13 @@ def build(case_or_config, overrides=()):
     try:
         return _CASES[cfg.case][0](cfg)
     except memory.TooLarge as exc:
-        keys = [f"geometry.{f.name} = {getattr(cfg.geometry, f.name)}" for f in fields(cfg.geometry)
-                if f.name.endswith("_over_dx")]
-        by = f" (the resolution is set by {', '.join(keys)})" if keys else ""
-        raise ConfigError(f"case {cfg.case!r}: {exc}{by}. Lower the resolution, run on more nodes with MPI, "
-                          "or add --force to `shipsph run` to try anyway.") from None
+        raise too_large(cfg, exc) from None
+
+
+def too_large(cfg: Config, exc: memory.TooLarge) -> ConfigError:
+    """The refusal of a case the machine cannot hold, naming the keys that set its size."""
+    keys = [f"geometry.{f.name} = {getattr(cfg.geometry, f.name)}" for f in fields(cfg.geometry)
+            if f.name.endswith("_over_dx")]
+    by = f" (the resolution is set by {', '.join(keys)})" if keys else ""
+    return ConfigError(f"case {cfg.case!r}: {exc}{by}. Lower the resolution, run on more nodes with MPI, "
+                       "or add --force to `shipsph run` to try anyway.")

@@ -41,7 +41,7 @@ def _tank(cfg: Config, dim: int) -> Simulation:
     pos, spacing = layered_lattice_box([0, 0, 0], hi, layers, dx, dim)
     mesh = rectangle_tank(L, g.wall_height) if dim == 2 else box_tank_quads(L, W, g.wall_height, 0.5 * dx)
     top = [L, W if dim == 3 else 0.0, g.wall_height]
-    model = build_model(cfg, dim=dim, dx=dx, fluid=Fluid(pos, g.depth, spacing=spacing), tank_mesh=mesh,
+    model = build_model(cfg, dim=dim, dx=dx, fluid=Fluid(pos, g.depth, spacing=spacing, layers=layers), tank_mesh=mesh,
                         domain_lo=[0, 0, 0], domain_hi=top, u_ref=math.sqrt(G * g.depth))
     probes = {
         "p_err_rms": lambda m: hydrostatic_error(m, g.depth, g.depth)[0],

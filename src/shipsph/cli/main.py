@@ -165,41 +165,38 @@ def _run(args) -> int:
 
 def _check(args) -> int:
     from shipsph import cases
+    from shipsph.backend import get_threads
+    from shipsph.cases.size import Size, describe, size
 
     cfg = cases.load_config(args.case, args.set)
-    # built unpacked: packing moves particles by a fraction of dx, which changes none of the
-    # counts and the cost model's near-wall count by a few particles, and took 3/4 of the time
-    unpacked = args.set + ["startup.pack_iterations=0"]
-    report = {"case": cfg.case, **_size_and_cost(cases.build(cases.load_config(args.case, unpacked)), cfg)}
-    if hasattr(cfg.geometry, "layered"):  # the same case on the other lattice
-        flip = "false" if cfg.geometry.layered else "true"
-        other = cases.load_config(args.case, unpacked + [f"geometry.layered={flip}"])
-        key = "uniform" if cfg.geometry.layered else "layered"
+    threads = get_threads()
+    layered = getattr(cfg.geometry, "layered", None)
+    other = None if layered is None else cases.load_config(args.case, args.set + [f"geometry.layered={str(not layered).lower()}"])
+    other_size: object = None
+    if layered:  # the uniform lattice first: the layered one is built if it was, split from it if not
         try:
-            report[key] = _size_and_cost(cases.build(other), other)
+            other_size = size(other)
         except ConfigError as exc:
-            report[key] = {"error": str(exc)}
-    report["config_sha256"] = cfg.digest()
-    print(json.dumps(report, indent=1))
+            other_size = exc
+    counts = size(cfg, like=other_size if isinstance(other_size, Size) else None)
+    out = {"case": cfg.case, **describe(cfg, counts, threads)}
+    if other is not None:  # the same case on the other lattice
+        if other_size is None:
+            try:
+                other_size = size(other, like=counts)
+            except ConfigError as exc:
+                other_size = exc
+        out["uniform" if layered else "layered"] = (describe(other, other_size, threads) if isinstance(other_size, Size)
+                                                    else {"error": str(other_size)})
+    out["config_sha256"] = cfg.digest()
+    print(json.dumps(out, indent=1))
+    planned, available = counts.planned_bytes(), memory.available_bytes()
+    if planned > available:  # what `run` would say when it allocates
+        what = f"particles and {counts.wall_elements:.3g} wall elements"
+        exc = memory.TooLarge(what, counts.particles, planned, available, memory.sharing())
+        _say(f"shipsph: error: a run would be refused: {cases.too_large(cfg, exc)}")
+        return 2
     return 0
-
-
-def _size_and_cost(sim, cfg) -> dict:
-    from shipsph.backend import get_threads
-    from shipsph.physics import time_step
-    from shipsph.simulation.cost import coarse_particles, step_seconds
-
-    m = sim.model
-    dt = time_step(m.kernel.h_ref, m.scheme.c0, cfg.numerics.cfl, m.scheme.alpha, m.scheme.dim, None)
-    steps = math.ceil(cfg.run.t_end / dt)
-    mem = memory.planned_bytes(m.store.n, m.walls.n)  # the peak of a step, the figure `run` checks
-    step_s = step_seconds(m, get_threads())  # per-particle costs of a reference machine (simulation/cost.py)
-    out = {"particles": m.store.n}
-    if getattr(cfg.geometry, "layered", False):
-        out["coarse_particles"] = int(coarse_particles(m).sum())
-    out.update({"wall_elements": m.walls.n, "memory_MB": round(mem / 2**20, 2), "dt_s": dt, "steps": steps,
-                "step_s": float(f"{step_s:.4g}"), "estimated_run_time_s": round(steps * step_s, 1)})
-    return out
 
 
 def _cases(args) -> int:

@@ -46,6 +46,7 @@ class Layers:
         self.dx, self.z_interface, self.ratio = float(dx), float(z_interface), ratio
         self.dx_coarse = p * self.dx / q
         self.period = p * self.dx
+        self.placement: tuple[float, float, float] | None = None
 
     @classmethod
     def below_surface(cls, dx: float, z_surface: float, z_bottom: float, depth: float,
@@ -57,7 +58,9 @@ class Layers:
         if levels < 1:
             raise ValueError(f"an interface {depth:g} m below the surface leaves less than one coarse period "
                              f"({period:g} m) of water above the bottom")
-        return cls(dx, z_bottom + levels * period, ratio)
+        layers = cls(dx, z_bottom + levels * period, ratio)
+        layers.placement = (z_surface, z_bottom, depth)  # what places it at another dx (shipsph check)
+        return layers
 
     def commensurate(self, length: float) -> bool:
         return abs(length / self.period - round(length / self.period)) < 1e-6

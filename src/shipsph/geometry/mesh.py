@@ -10,6 +10,7 @@ of the fluid).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -26,10 +27,13 @@ class _PlanarFaces:
 
     dim = 3
 
-    @property
+    @cached_property
     def corners(self) -> np.ndarray:
-        """(nf, corners per face, 3 coords)."""
-        return self.vertices[self.faces]
+        """(nf, corners per face, 3 coords); computed once (meshes are immutable: every
+        transformation makes a new one), read-only."""
+        c = self.vertices[self.faces]
+        c.flags.writeable = False
+        return c
 
     @property
     def normals(self) -> np.ndarray:

@@ -45,9 +45,14 @@ PARALLEL_EFFICIENCY = 0.8
 
 def near_wall_count(model) -> int:
     """Particles in cells within the grid's reach of a cell that holds wall elements."""
+    return int(np.count_nonzero(near_wall_mask(model)))
+
+
+def near_wall_mask(model) -> np.ndarray:
+    """Which particles lie in cells within the grid's reach of a cell that holds wall elements."""
     g, w = model.grid, model.walls
     if w.n == 0 or model.store.n == 0:
-        return 0
+        return np.zeros(model.store.n, dtype=bool)
     nx, ny, nz = g.shape
     mark = np.zeros((nz, ny, nx), dtype=bool)
     ijk = g.cell_coords(w.pos)
@@ -65,7 +70,7 @@ def near_wall_count(model) -> int:
             grown[tuple(src)] |= mark[tuple(dst)]
         mark = grown
     p = g.cell_coords(model.store.positions)
-    return int(mark[p[2], p[1], p[0]].sum())
+    return mark[p[2], p[1], p[0]]
 
 
 def coarse_particles(model) -> np.ndarray:
@@ -75,12 +80,16 @@ def coarse_particles(model) -> np.ndarray:
 
 def step_seconds(model, threads: int) -> float:
     """Estimated wall seconds per time step of ``model`` on ``threads`` threads."""
-    c = COSTS[model.scheme.dim, model.options.precision]
-    n = model.store.n
-    dim = model.scheme.dim
     fluid = model.store.kinds == FLUID
     coarse = int(np.count_nonzero(fluid & coarse_particles(model)))
-    targets = int(np.count_nonzero(fluid)) - coarse + COARSE_FLUID[dim] * coarse
-    stage = targets * c["fluid"] + near_wall_count(model) * c["wall"] + n * c["rest"]
+    return step_seconds_of(model.scheme.dim, model.options.precision, int(np.count_nonzero(fluid)) - coarse, coarse,
+                           near_wall_count(model), model.store.n, threads)
+
+
+def step_seconds_of(dim: int, precision: str, fine: float, coarse: float, near_wall: float, particles: float,
+                    threads: int) -> float:
+    """The same from the counts: fine and coarse fluid targets, near-wall and all particles."""
+    c = COSTS[dim, precision]
+    stage = (fine + COARSE_FLUID[dim] * coarse) * c["fluid"] + near_wall * c["wall"] + particles * c["rest"]
     speedup = 1.0 + (max(threads, 1) - 1) * PARALLEL_EFFICIENCY
     return 4.0 * stage / speedup
