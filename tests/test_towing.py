@@ -4,6 +4,7 @@ and its wave pattern by `shipsph post`."""
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from shipsph.cases import build
 
@@ -40,3 +41,20 @@ def test_towed_wigley_starts_smoothly_without_leaks(tmp_path):
     inside = (winding_number(pts, sim.hull) > 0.5).reshape(X.shape)
     assert inside.sum() > 10 and np.all(np.isnan(waves["eta_mean"][inside]))
     assert np.all(np.isfinite(waves["eta_mean"][~inside]))
+    # the hull's pressure drag over the window beside Michell's C_w at the tank's depth and Fr
+    import json
+    import math
+
+    from shipsph.diagnostics.thin_ship import michell
+    from shipsph.geometry import wigley_wetted_surface
+    from shipsph.geometry.offsets import wigley_offsets
+
+    summary = json.loads((tmp_path / "tow" / "post" / "summary.json").read_text())
+    g = sim.config.geometry
+    theory = michell(wigley_offsets(g.length, g.beam, g.draft), [0.3], g.length,
+                     wigley_wetted_surface(g.length, g.beam, g.draft), depth=0.25 * g.length,
+                     wigley=(g.length, g.beam, g.draft))[0].c_w
+    # (the case divides by the wetted surface of its panelled hull: 5e-5 from the formula's)
+    assert summary["resistance"]["c_w_michell"] == pytest.approx(theory, rel=1e-3)
+    assert summary["resistance"]["froude"] == 0.3
+    assert math.isfinite(summary["resistance"]["c_pressure_mean"])

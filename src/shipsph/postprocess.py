@@ -198,6 +198,11 @@ def post(run_dir, window_start: float | None = None, cuts_y=(), slab_x: float | 
                                 "mean_u": "m/s", "rho_min": "kg/m^3", "rho_max": "kg/m^3", "fluid_volume": "m^3",
                                 "volume_in": "m^3", "volume_out": "m^3", "eta_max": "m", "eta_mean": "m",
                                 "eta_inflow": "m", "eta_patch": "m", "front_x": "m"})
+    if "c_total" in table and "michell_c_w" in ref:  # a ship: its pressure drag against thin-ship theory
+        sel = table["time"] >= chosen[0][1] - 1e-12
+        summary["resistance"] = {"froude": ref.get("froude"), "window": summary["window"],
+                                 "c_pressure_mean": float(np.mean(table["c_total"][sel])),
+                                 "c_w_michell": float(ref["michell_c_w"])}
     if dim == 3:
         path, t = files[-1]
         load_snapshot(model, path, t)

@@ -15,6 +15,7 @@ import sys
 from pathlib import Path
 
 from shipsph import __version__, memory
+from shipsph.cli import theory
 from shipsph.config import ConfigError
 
 EXIT_USER = 2
@@ -48,6 +49,7 @@ def _parser() -> argparse.ArgumentParser:
     chk.add_argument("--set", action="append", default=[], metavar="SECTION.KEY=VALUE")
     sub.add_parser("cases", help="list the built-in cases")
     sub.add_parser("info", help="version, threading and MPI availability")
+    theory.add_parser(sub)
     doc = sub.add_parser("doctor", help="check this set-up: threads, numba cache, memory, MPI across 2 ranks, disk")
     doc.add_argument("--out", default="results", help="the output folder whose disk is checked (default: results)")
     return p
@@ -61,7 +63,7 @@ def main(argv=None) -> int:
     comm = get_comm()
     try:
         return {"run": _run, "post": _post, "check": _check, "cases": _cases, "info": _info,
-                "doctor": _doctor}[args.command](args)
+                "doctor": _doctor, "theory": theory.run}[args.command](args)
     except (ConfigError, CheckpointError) as exc:  # raised alike on every rank
         _say(f"shipsph: error: {exc}")
         return EXIT_USER
