@@ -115,3 +115,21 @@ def test_theory_michell_from_the_command_line(capsys):
     assert main(["theory", "michell", "--hull", "missing.stl", "--draft", "0.1", "--froude", "0.3"]) == 2
     assert "missing.stl" in capsys.readouterr().err
     assert main(["theory", "michell", "--froude", "0.3", "--depth", "0.01"]) == 2  # shallower than the draft
+
+
+def test_far_field_waves_are_the_residues_of_the_full_linear_field():
+    """Havelock's far-field form (the dispersion residues, no damping) against the whole linear
+    field synthesised by FFT with a small Rayleigh damping, a wavelength and more behind the
+    Wigley's centre at Fr = 0.3: the same pattern (correlation 0.994 measured) and amplitude
+    (4 % apart: the damping's decay over 2-4 wavelengths), both waves up to twice the grid's
+    Nyquist number (what the FFT grid aliases in)."""
+    U = 0.3 * math.sqrt(9.81 * L)
+    lam = 2 * math.pi * U**2 / 9.81
+    off = wigley_offsets(L, B, T, nx=101, nz=9).shifted(1.0)
+    h = lam / 8
+    xs, ys = np.arange(2.0, 3.0, h), np.arange(0.0, 0.45, h)
+    far = ts.wave_elevation(off, xs, ys, speed=U, x_centre=1.0, k_max=2 * math.pi / h)
+    full = ts.ship_elevation(off, xs, ys, speed=U, damping=0.002, wavelengths=256)
+    assert np.corrcoef(far.ravel(), full.ravel())[0, 1] > 0.99
+    assert np.sqrt(np.mean(far**2)) == pytest.approx(np.sqrt(np.mean(full**2)), rel=0.06)
+    assert np.sqrt(np.mean((far - full) ** 2) / np.mean(full**2)) < 0.15

@@ -58,3 +58,7 @@ def test_towed_wigley_starts_smoothly_without_leaks(tmp_path):
     assert summary["resistance"]["c_w_michell"] == pytest.approx(theory, rel=1e-3)
     assert summary["resistance"]["froude"] == 0.3
     assert math.isfinite(summary["resistance"]["c_pressure_mean"])
+    # and its far-field waves by thin-ship theory, on the same grid (a map beside the run's)
+    lin = summary["thin_ship_theory"]
+    assert lin["eta_rms_theory"] > 0 and math.isfinite(lin["rms_difference_over_rms"])
+    assert (tmp_path / "tow" / "post" / "elevation_linear_theory.png").is_file()

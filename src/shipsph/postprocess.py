@@ -26,9 +26,11 @@ from shipsph.cases import build, load_config
 from shipsph.config import ConfigError
 from shipsph.diagnostics import elevation, vorticity
 from shipsph.diagnostics.linear_waves import patch_elevation
+from shipsph.diagnostics.thin_ship import wave_elevation
 from shipsph.diagnostics.waves import WaveField, cusp_angle, wave_cut, wavelength
 from shipsph.files import write_text_atomic
 from shipsph.geometry import winding_number
+from shipsph.geometry.offsets import hull_offsets
 from shipsph.io import atomic_path, read_vtkhdf, read_vtu
 from shipsph.io.figures import plot_elevation_map, plot_time_series, plot_transverse_cut, plot_wave_cuts
 from shipsph.particles import FLUID, owned
@@ -105,6 +107,23 @@ def _patch_measures(xs, ys, mean, ref: dict, window: tuple[float, float], dim: i
     return out, line
 
 
+def _thin_ship_theory(hull, xs, ys, mean, inside, ref: dict, z_still: float):
+    """The hull's far-field waves by thin-ship theory on the run's grid (``thin_ship.wave_elevation``,
+    the waves the grid can hold), and how far the run's mean field is from them behind the stern
+    (half a transverse wavelength on), where that form is exact."""
+    offsets = hull_offsets(hull.translated([0.0, 0.0, -z_still]))
+    lo, hi = hull.bounds
+    x_c = 0.5 * (float(lo[0]) + float(hi[0]))
+    theory = wave_elevation(offsets, xs, ys, speed=float(ref["U"]), x_centre=x_c, depth=z_still)
+    theory[inside] = np.nan
+    behind = xs > float(hi[0]) + 0.5 * float(ref["transverse_wavelength"])
+    diff = (mean - theory)[behind]
+    lin = {"region": "x > stern + lambda/2", "eta_rms_run": float(np.sqrt(np.nanmean(mean[behind] ** 2))),
+           "eta_rms_theory": float(np.sqrt(np.nanmean(theory[behind] ** 2))),
+           "rms_difference_over_rms": float(np.sqrt(np.nanmean(diff**2) / np.nanmean(theory[behind] ** 2)))}
+    return theory, lin
+
+
 def post(run_dir, window_start: float | None = None, cuts_y=(), slab_x: float | None = None) -> dict:
     """Recompute the wave field and figures of a finished (or running) run.
 
@@ -177,6 +196,9 @@ def post(run_dir, window_start: float | None = None, cuts_y=(), slab_x: float | 
             wedge = math.tan(math.radians(float(ref["kelvin_half_angle_deg"])))
             xl = np.array([xp, xs[-1]])
             lines = [("Kelvin wedge 19.47 deg", xl, (xl - xp) * wedge), ("fitted cusp line", *cusp_line)]
+    if theory is None and hull is not None and "michell_c_w" in ref and dim == 3:  # a ship: thin-ship theory
+        theory, lin = _thin_ship_theory(hull, xs, ys, mean, inside, ref, z_still)
+        summary["thin_ship_theory"] = lin
     reference_cuts = None
     if theory is not None:
         reference_cuts = {label: (x, theory[:, int(np.argmin(np.abs(ys - y)))]) for (label, x, _, _), y

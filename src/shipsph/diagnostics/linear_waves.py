@@ -22,6 +22,7 @@ Measured with the default damping (mu = 0.005 U k0, 128 wavelengths of grid), ch
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -66,19 +67,51 @@ def patch_elevation(xs, ys, *, speed: float, radius: float, p0: float, x0: float
         eta = np.real(np.fft.ifft(_response(kx, np.abs(kx), speed, depth, g, rho, mu, p_hat)))
         idx = nx // 4 + step * np.arange(xs.size)
         return eta[idx]
-    ys = np.asarray(ys, dtype=float)
-    hy = float(ys[1] - ys[0]) if ys.size > 1 else hx
-    stepy = max(1, int(round(hy / spacing)))
-    spacing_y = hy / stepy
-    half_span = max(abs(ys[0] - y0), abs(ys[-1] - y0)) + 4 * lam
-    ny = _fft_size(max(2.0 * half_span, 0.25 * wavelengths * lam), spacing_y)
-    y_start = ys[0] - (ny // 2) * spacing_y
-    ky = 2.0 * math.pi * np.fft.fftfreq(ny, spacing_y)
-    KX, KY = np.meshgrid(kx, ky, indexing="ij")
-    K = np.hypot(KX, KY)
-    p_hat = p0 * math.pi * radius**2 * np.exp(-(K * radius) ** 2 / 4.0) / (spacing * spacing_y)
-    p_hat = p_hat * np.exp(-1j * (KX * (x0 - x_start) + KY * (y0 - y_start)))
-    eta = np.real(np.fft.ifft2(_response(KX, K, speed, depth, g, rho, mu, p_hat)))
-    ix = nx // 4 + step * np.arange(xs.size)
-    iy = ny // 2 + stepy * np.arange(ys.size)
-    return eta[np.ix_(ix, iy)]
+    grid = SpectralGrid.around(xs, ys, y0, lam, wavelengths)
+    p_hat = p0 * math.pi * radius**2 * np.exp(-(grid.k_abs * radius) ** 2 / 4.0) / grid.cell
+    p_hat = p_hat * grid.shift(x0, y0)
+    return grid.on_output(np.real(np.fft.ifft2(_response(grid.kx, grid.k_abs, speed, depth, g, rho, mu, p_hat))))
+
+
+@dataclass(frozen=True)
+class SpectralGrid:
+    """The periodic grid a steady wave field is synthesised on by a 2D FFT: it refines the output
+    grid xs x ys by integer factors to at most lambda/16, holds ``wavelengths`` wavelengths along
+    x (a quarter of them upstream of the output) and the output's span plus 4 lambda on each
+    side of y0 across."""
+
+    kx: np.ndarray  # (nx, ny) wave numbers
+    ky: np.ndarray
+    k_abs: np.ndarray
+    x_start: float
+    y_start: float
+    cell: float  # the FFT grid's cell area
+    ix: np.ndarray  # the output samples on the FFT grid
+    iy: np.ndarray
+
+    @classmethod
+    def around(cls, xs, ys, y0: float, lam: float, wavelengths: float) -> "SpectralGrid":
+        xs, ys = np.asarray(xs, dtype=float), np.asarray(ys, dtype=float)
+        hx = float(xs[1] - xs[0]) if xs.size > 1 else lam / 32
+        step = max(1, int(round(hx / min(hx, lam / 16))))
+        spacing = hx / step
+        nx = _fft_size(max(wavelengths * lam, 2.0 * (xs[-1] - xs[0]) + 8 * lam), spacing)
+        x_start = xs[0] - (nx // 4) * spacing
+        hy = float(ys[1] - ys[0]) if ys.size > 1 else hx
+        stepy = max(1, int(round(hy / spacing)))
+        spacing_y = hy / stepy
+        half_span = max(abs(ys[0] - y0), abs(ys[-1] - y0)) + 4 * lam
+        ny = _fft_size(max(2.0 * half_span, 0.25 * wavelengths * lam), spacing_y)
+        y_start = ys[0] - (ny // 2) * spacing_y
+        kx = 2.0 * math.pi * np.fft.fftfreq(nx, spacing)
+        ky = 2.0 * math.pi * np.fft.fftfreq(ny, spacing_y)
+        KX, KY = np.meshgrid(kx, ky, indexing="ij")
+        return cls(KX, KY, np.hypot(KX, KY), x_start, y_start, spacing * spacing_y,
+                   nx // 4 + step * np.arange(xs.size), ny // 2 + stepy * np.arange(ys.size))
+
+    def shift(self, x0: float, y0: float) -> np.ndarray:
+        """The phase that puts a transform about (x0, y0) onto the grid's origin."""
+        return np.exp(-1j * (self.kx * (x0 - self.x_start) + self.ky * (y0 - self.y_start)))
+
+    def on_output(self, field: np.ndarray) -> np.ndarray:
+        return field[np.ix_(self.ix, self.iy)]

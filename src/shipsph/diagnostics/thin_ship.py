@@ -193,3 +193,91 @@ def michell(offsets, froudes, length: float, wetted_surface: float, depth: float
         r = michell_resistance(offsets, u, depth, g, rho, wigley)
         out.append(Resistance(float(fr), u, r, r / (0.5 * rho * u * u * wetted_surface)))
     return out
+
+
+def ship_elevation(offsets, xs, ys, *, speed: float, depth: float = math.inf, g: float = G,
+                   damping: float = 0.005, wavelengths: float = 128.0) -> np.ndarray:
+    """Linear thin-ship theory's steady elevation [m] on the grid xs (n_x,) x ys (n_y,) [m]: the
+    hull of ``offsets`` (x in the frame of xs, centre plane y = 0, waterline z = 0 of water
+    ``depth`` deep) in the stream U = ``speed`` along +x, near field included. The cost grows
+    as the FFT grid times the waterlines (seconds for a coarse grid): the reference that
+    ``wave_elevation`` is tested against. The source sheet's transform,
+
+        eta^(alpha, beta) = -i alpha U Q / D,   Q = int int 2 U f_x cosh(kappa (z + h)) / cosh(kappa h)
+                                                     exp(-i alpha x) dx dz,
+
+    with D = g kappa tanh(kappa h) + (i U alpha + mu)^2 (the Rayleigh damping mu = ``damping`` U
+    k0), synthesised on the pressure patch's periodic grid (``linear_waves.SpectralGrid``)."""
+    from shipsph.diagnostics.linear_waves import SpectralGrid
+
+    lam = 2.0 * math.pi * speed**2 / g
+    mu = damping * g / speed
+    grid = SpectralGrid.around(xs, ys, 0.0, lam, wavelengths)
+    alpha = grid.kx[:, 0]
+    x, z, f = offsets.x, offsets.z, offsets.f
+    # M_l(alpha) = int f_x exp(-i alpha x) dx on each waterline, by parts as in ``kochin``
+    ends = np.exp(-1j * alpha * x[-1])[:, None] * f[-1][None, :] - np.exp(-1j * alpha * x[0])[:, None] * f[0][None, :]
+    along = ends + 1j * alpha[:, None] * (_hat_weights(x, -1j * alpha) @ f)
+    q = np.empty(grid.k_abs.shape, dtype=complex)
+    rows = max(1, 2_000_000 // (grid.k_abs.shape[1] * z.size))  # bounded memory: (rows x n_y, n_z) weights
+    for i in range(0, alpha.size, rows):
+        kap = grid.k_abs[i:i + rows]
+        v = _depth_weights(z, kap.ravel(), depth).reshape(*kap.shape, z.size)
+        q[i:i + rows] = np.einsum("aby,ay->ab", v, along[i:i + rows])
+    q *= 2.0 * speed
+    kappa_t = grid.k_abs * np.tanh(grid.k_abs * depth) if math.isfinite(depth) else grid.k_abs
+    den = g * kappa_t + (1j * speed * grid.kx + mu) ** 2
+    eta_hat = -1j * grid.kx * speed * q / den / grid.cell * grid.shift(0.0, 0.0)
+    eta_hat[0, 0] = 0.0  # the mean level
+    return grid.on_output(np.real(np.fft.ifft2(eta_hat)))
+
+
+def wave_elevation(offsets, xs, ys, *, speed: float, x_centre: float, depth: float = math.inf, g: float = G,
+                   k_max: float | None = None) -> np.ndarray:
+    """The thin ship's far-field waves [m] on the grid xs (n_x,) x ys (n_y,): Havelock's form,
+    the residues of ``ship_elevation``'s transform at the dispersion curve,
+
+        eta_w(x, y) = -(U / (pi g)) Re int_{-pi/2}^{pi/2} H(r) k^2 cos(theta) Q(theta) exp(i k r)
+                                                           / [tanh kh (1 - 2kh/sinh 2kh)] d theta,
+
+    r = x cos(theta) + y sin(theta), Q = 2 U conj(F) (``kochin``, the offsets in the frame of xs),
+    H the unit step of (x - x_centre) cos(theta) + y sin(theta) about the hull's centre: exact
+    behind the hull, without the local disturbance next to it.
+    Waves shorter than 2 pi / ``k_max`` (default: those the output grid cannot hold, k > pi/dx)
+    are left out, smoothly (a cosine taper over the last third of the band), as the grid would."""
+    k0 = g / speed**2
+    if k_max is None:
+        k_max = math.pi / float(xs[1] - xs[0])
+    sec_max = math.sqrt(k_max / k0)  # k >= k0 sec^2(theta) at any depth
+    if sec_max <= 1.0:
+        return np.zeros((len(xs), len(ys)))
+    t = np.linspace(0.0, math.acosh(sec_max), 4001)
+    sec = np.cosh(t)
+    w = np.full(t.size, t[1] - t[0]) / sec  # d theta = dt / cosh t (trapezoid)
+    w[0] *= 0.5
+    w[-1] *= 0.5
+    k = wave_numbers(sec, k0, depth)
+    ok = np.isfinite(k) & (k < k_max)
+    sec, w, k = sec[ok], w[ok], k[ok]
+    taper = np.clip((k_max - k) / (k_max / 3.0), 0.0, 1.0)
+    taper = 0.5 - 0.5 * np.cos(math.pi * taper)
+    kappa = k / sec
+    if math.isfinite(depth):
+        kh = k * depth
+        bracket = np.tanh(kh) * (1.0 - 4.0 * kh * np.exp(-2.0 * kh) / (1.0 - np.exp(-4.0 * kh)))
+    else:
+        bracket = 1.0
+    q = 2.0 * speed * np.conj(kochin(offsets, kappa, k, depth))
+    amp = -(speed / (math.pi * g)) * w * taper * k**2 / sec * q / bracket
+    sin = np.sqrt(1.0 - 1.0 / sec**2)
+    xs, ys = np.asarray(xs, dtype=float), np.asarray(ys, dtype=float)
+    Y = ys[None, :, None]
+    eta = np.zeros((xs.size, ys.size))
+    rows = max(1, 4_000_000 // (ys.size * k.size))  # bounded memory: rows x n_y x n_theta at a time
+    for i in range(0, xs.size, rows):
+        X = xs[i:i + rows, None, None]
+        for sign in (1.0, -1.0):  # theta and -theta: Q is even in theta
+            ahead = (X - x_centre) / sec + sign * Y * sin > 0.0
+            waves = np.where(ahead, amp * np.exp(1j * k * (X / sec + sign * Y * sin)), 0.0)
+            eta[i:i + rows] += np.real(waves.sum(axis=2))
+    return eta

@@ -26,6 +26,10 @@ class Offsets:
     z: np.ndarray
     f: np.ndarray
 
+    def shifted(self, dx: float) -> "Offsets":
+        """The same hull moved by dx along x."""
+        return Offsets(self.x + dx, self.z, self.f)
+
     @property
     def volume(self) -> float:
         """Displaced volume 2 int int f dx dz (trapezoidal)."""
