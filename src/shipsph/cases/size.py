@@ -1,4 +1,4 @@
-"""What a case holds and costs, for ``shipsph check``, in about a second at any resolution.
+"""What a case holds and costs, for ``shipsph check``, in under 2 s at any resolution.
 
 Every case has one resolution key (``geometry.*_over_dx``: a length of the case over dx, so
 dx is proportional to 1/n). Up to ``EXACT_PARTICLES`` the case is built (unpacked: packing
@@ -16,12 +16,13 @@ counts are the uniform lattice's at the same n, split at the interface the case 
 n (``Layers.placement``): the uniform particles above it stay, those below are thinned by the
 ratio of the volumes.
 
-Accuracy against the built counts, measured on every 3D case at 1.5-4x the resolution of the
+Accuracy against the built counts, measured on every 3D case at 1.3-4x the resolution of the
 builds (session 12; tests/test_size.py checks three): particles within 4 % (the worst, the
-Wigley in a tank, whose fill at a few dx is rough; the tanks, channels and the pressure patch
-within 1 %, layered lattices too), wall elements within 10 % (a face's refinement into k x k
-elements is a step function of dx), particles near a wall within 25 % (their layer is most of a
-coarse build), the estimated step time within 5 %.
+Wigley in a tank, whose fill at a few dx is rough; the towing case at its default 0.05 %; tanks,
+channels and the pressure patch within 1 %; layered lattices split from the uniform one 0.7-3.6 %),
+wall elements within 10 % (a face's refinement into k x k elements is a step function of dx),
+particles near a wall within 25 % (their layer is most of a coarse build), the estimated step
+time within 5 % (layered 16 % on the pressure patch, whose near-wall layer is most of its depth).
 """
 
 from __future__ import annotations
@@ -38,8 +39,8 @@ from shipsph.particles import FLUID
 from shipsph.physics import time_step
 from shipsph.simulation.cost import coarse_particles, near_wall_mask, step_seconds_of
 
-#: cases up to this many particles are built and counted exactly (about 0.5 s for the towing case)
-EXACT_PARTICLES = 200_000
+#: cases up to this many particles are built and counted exactly (a probe build decides)
+EXACT_PARTICLES = 100_000
 #: the larger of the two builds an extrapolation starts from
 FIT_PARTICLES = 60_000
 
@@ -97,8 +98,9 @@ def counted(cfg: Config) -> Size:
 
 def size(cfg: Config, like: Size | None = None) -> Size:
     """The case's counts at its resolution: exact up to EXACT_PARTICLES, estimated above.
-    ``like``: the size of the same case on its uniform lattice, when ``cfg`` is layered (it
-    has fewer particles, so it is built when the uniform one was, and split from it if not)."""
+    ``like``: the size of the same case on its uniform lattice, when ``cfg`` is the layered
+    lattice shown beside it (``shipsph check``): built when the uniform one was, split from it
+    if not (quicker than its own estimate, and less accurate: 4 % at the towing case's default)."""
     key = resolution_key(cfg)
     n = getattr(cfg.geometry, key)
     layered = bool(getattr(cfg.geometry, "layered", False))
@@ -107,14 +109,14 @@ def size(cfg: Config, like: Size | None = None) -> Size:
     probe_n, probe = _probe(cfg, key, n)
     if probe_n == n:
         return probe
-    if like is None and probe.particles * (n / probe_n) ** probe.dim > EXACT_PARTICLES:
-        if layered:
-            like = size(apply_overrides(cfg, ["geometry.layered=false"]))
-        else:
-            return _extrapolated(cfg, key, n, probe_n, probe)
-    if like is None or like.estimated_from is None:
+    if like is not None:  # the other lattice beside a uniform estimate: split from it, no build at n
+        return _split(like, probe.layers, n / probe_n)
+    if probe.particles * (n / probe_n) ** probe.dim <= EXACT_PARTICLES:
         return counted(cfg)
-    return _split(like, probe.layers, n / probe_n)
+    if not layered:
+        return _extrapolated(cfg, key, n, probe_n, probe)
+    like = size(apply_overrides(cfg, ["geometry.layered=false"]))
+    return counted(cfg) if like.estimated_from is None else _split(like, probe.layers, n / probe_n)
 
 
 def _probe(cfg: Config, key: str, n: int) -> tuple[int, Size]:
@@ -148,7 +150,8 @@ def _extrapolated(cfg: Config, key: str, n: int, probe_n: int, probe: Size) -> S
     """A uniform lattice at n from two builds, of about FIT_PARTICLES and 0.3 of that."""
     d = probe.dim
     n_b = max(probe_n + 1, int((FIT_PARTICLES * probe_n**d / probe.particles) ** (1.0 / d)))
-    n_a = max(probe_n, int(round(n_b / 2)))
+    # the lower build at n_b/2, or the probe's when it is not much coarser (one build fewer)
+    n_a = probe_n if probe_n >= n_b / 3 else max(probe_n, int(round(n_b / 2)))
     a = probe if n_a == probe_n else counted(_at(cfg, key, n_a))
     b = counted(_at(cfg, key, n_b))
     fit = lambda name, p: _fit(n_a, getattr(a, name), n_b, getattr(b, name), p, n)  # noqa: E731
@@ -200,5 +203,5 @@ def describe(cfg: Config, s: Size, threads: int) -> dict:
         n_a, n_b = s.estimated_from
         split = " (the uniform lattice's, split at the interface)" if s.layers is not None else ""
         out["counts"] = (f"estimated{split} from builds at geometry.{resolution_key(cfg)} = {n_a} and {n_b}: "
-                         "particles within about 1 %, wall elements 10 %")
+                         "particles within about 4 %, wall elements 10 %, step time 5 % (cases/size.py)")
     return out

@@ -12,7 +12,6 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
-import h5py
 import numpy as np
 
 from shipsph.files import atomic_path
@@ -33,6 +32,7 @@ def checkpoint_name(step: int) -> str:
 def write_checkpoint(path, arrays: dict, attrs: dict) -> None:
     """Write ``arrays`` (name -> ndarray) and ``attrs`` (name -> scalar/str) atomically."""
     with atomic_path(path) as tmp:
+        import h5py  # where it is used: `check` and `cases` need no HDF5 (0.2 s of start-up)
         with h5py.File(tmp, "w") as f:
             f.attrs["format"] = FORMAT
             f.attrs["version"] = VERSION
@@ -50,6 +50,7 @@ def read_checkpoint(path) -> tuple[dict, dict]:
     if not path.is_file():
         raise CheckpointError(f"{path}: checkpoint file not found.")
     try:
+        import h5py  # where it is used: `check` and `cases` need no HDF5 (0.2 s of start-up)
         with h5py.File(path, "r") as f:
             attrs = {k: _plain(v) for k, v in f.attrs.items()}
             if attrs.get("format") != FORMAT:

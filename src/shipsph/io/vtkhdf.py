@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import json
 
-import h5py
 import numpy as np
 
 from shipsph.files import atomic_path, write_text_atomic
@@ -30,6 +29,7 @@ def write_vtkhdf(path, points: np.ndarray, point_data: dict, time: float | None 
     points = np.ascontiguousarray(points, dtype=np.float64)
     n = points.shape[0]
     with atomic_path(path) as tmp:
+        import h5py  # where it is used: `check` and `cases` need no HDF5 (0.2 s of start-up)
         with h5py.File(tmp, "w") as f:
             root = f.create_group("VTKHDF")
             root.attrs["Version"] = np.array([2, 2], dtype=np.int64)
@@ -54,6 +54,7 @@ def write_vtkhdf(path, points: np.ndarray, point_data: dict, time: float | None 
 
 def read_vtkhdf(path) -> tuple[np.ndarray, dict, float | None]:
     """Read a snapshot back: (points (n, 3), point_data, time)."""
+    import h5py  # where it is used: `check` and `cases` need no HDF5 (0.2 s of start-up)
     with h5py.File(path, "r") as f:
         root = f["VTKHDF"]
         points = root["Points"][...]
