@@ -2,7 +2,7 @@
 PYTHON ?= python3
 VENV   ?= .venv
 BIN    := $(VENV)/bin
-OUT    ?= results/dambreak3d
+OUT    ?= results/towing
 
 .PHONY: run test test-all venv clean bench
 
@@ -14,8 +14,11 @@ $(BIN)/shipsph: pyproject.toml
 
 venv: $(BIN)/shipsph
 
+# the main job: a Wigley towed at Fr = 0.3 (examples/towing_quick.toml, ~10 min on 2 cores), then
+# its wave field, cuts and thin-ship theory beside it in $(OUT)/post
 run: venv
-	$(BIN)/shipsph run dambreak3d --out $(OUT) --figure
+	$(BIN)/shipsph run examples/towing_quick.toml --out $(OUT) --figure
+	$(BIN)/shipsph post $(OUT)
 
 # one pytest worker per core (at most 4), tests handed out in file order and stolen by an idle worker
 WORKERS := -n auto --maxprocesses 4 --dist worksteal

@@ -62,3 +62,14 @@ def test_check_at_any_resolution_builds_only_small_cases(monkeypatch, capsys):
     assert out["layered"]["particles"] < 0.4 * out["particles"]
     # the larger build has about FIT_PARTICLES (here T/dx = 3, the first above the probe's 2)
     assert len(built) <= 4 and max(built) < 1.5 * sz.FIT_PARTICLES
+
+
+def test_the_make_run_case_file_is_valid_and_small(capsys):
+    """`make run` runs examples/towing_quick.toml: it must load, and stay the 10-minute preset."""
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parents[1] / "examples" / "towing_quick.toml"
+    assert main(["check", str(path)]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["case"] == "towing" and out["particles"] == 22_996  # T/dx = 2, built and counted
+    assert out["estimated_run_time_s"] < 600
