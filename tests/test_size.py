@@ -72,4 +72,5 @@ def test_the_make_run_case_file_is_valid_and_small(capsys):
     assert main(["check", str(path)]) == 0
     out = json.loads(capsys.readouterr().out)
     assert out["case"] == "towing" and out["particles"] == 22_996  # T/dx = 2, built and counted
-    assert out["estimated_run_time_s"] < 600
+    # on the 2 threads of the machine it was measured on (a test worker may have one)
+    assert out["steps"] * sz.size(cases.load_config(str(path))).step_seconds(2) < 600
