@@ -26,11 +26,11 @@ from shipsph.cases import build, load_config
 from shipsph.config import ConfigError
 from shipsph.diagnostics import elevation, vorticity
 from shipsph.diagnostics.linear_waves import patch_elevation
-from shipsph.diagnostics.thin_ship import wave_elevation
+from shipsph.diagnostics.thin_ship import michell, wave_elevation
 from shipsph.diagnostics.waves import WaveField, cusp_angle, wave_cut, wavelength
 from shipsph.files import write_text_atomic
 from shipsph.geometry import winding_number
-from shipsph.geometry.offsets import hull_offsets
+from shipsph.geometry.offsets import hull_offsets, wigley_offsets
 from shipsph.io import atomic_path, read_vtkhdf, read_vtu
 from shipsph.io.figures import plot_elevation_map, plot_time_series, plot_transverse_cut, plot_wave_cuts
 from shipsph.particles import FLUID, owned
@@ -107,13 +107,19 @@ def _patch_measures(xs, ys, mean, ref: dict, window: tuple[float, float], dim: i
     return out, line
 
 
-def _thin_ship_theory(hull, xs, ys, mean, inside, ref: dict, z_still: float):
-    """The hull's far-field waves by thin-ship theory on the run's grid (``thin_ship.wave_elevation``,
-    the waves the grid can hold), and how far the run's mean field is from them behind the stern
-    (half a transverse wavelength on), where that form is exact."""
-    offsets = hull_offsets(hull.translated([0.0, 0.0, -z_still]))
+def _thin_ship_theory(cfg, hull, xs, ys, mean, inside, ref: dict, z_still: float):
+    """Thin-ship theory for a ship run: its far-field waves on the run's grid (``thin_ship.
+    wave_elevation``, the waves the grid can hold), how far the run's mean field is from them
+    behind the stern (half a transverse wavelength on), where that form is exact, and Michell's
+    C_w at the run's Froude number and the tank's depth. The Wigley by its formula, any other
+    hull by its offsets."""
     lo, hi = hull.bounds
     x_c = 0.5 * (float(lo[0]) + float(hi[0]))
+    g = cfg.geometry
+    length = float(ref["length"])
+    exact = (length, g.beam, g.draft) if g.hull == "wigley" else None
+    offsets = (wigley_offsets(*exact).shifted(x_c) if exact
+               else hull_offsets(hull.translated([0.0, 0.0, -z_still])))  # waterline at z = 0
     theory = wave_elevation(offsets, xs, ys, speed=float(ref["U"]), x_centre=x_c, depth=z_still)
     theory[inside] = np.nan
     behind = xs > float(hi[0]) + 0.5 * float(ref["transverse_wavelength"])
@@ -121,7 +127,9 @@ def _thin_ship_theory(hull, xs, ys, mean, inside, ref: dict, z_still: float):
     lin = {"region": "x > stern + lambda/2", "eta_rms_run": float(np.sqrt(np.nanmean(mean[behind] ** 2))),
            "eta_rms_theory": float(np.sqrt(np.nanmean(theory[behind] ** 2))),
            "rms_difference_over_rms": float(np.sqrt(np.nanmean(diff**2) / np.nanmean(theory[behind] ** 2)))}
-    return theory, lin
+    c_w = michell(offsets, [float(ref["froude"])], length, 2.0 * float(ref["wetted_surface_half"]), depth=z_still,
+                  wigley=exact)[0].c_w
+    return theory, lin, c_w
 
 
 def post(run_dir, window_start: float | None = None, cuts_y=(), slab_x: float | None = None) -> dict:
@@ -196,9 +204,9 @@ def post(run_dir, window_start: float | None = None, cuts_y=(), slab_x: float | 
             wedge = math.tan(math.radians(float(ref["kelvin_half_angle_deg"])))
             xl = np.array([xp, xs[-1]])
             lines = [("Kelvin wedge 19.47 deg", xl, (xl - xp) * wedge), ("fitted cusp line", *cusp_line)]
-    if theory is None and hull is not None and "michell_c_w" in ref and dim == 3:  # a ship: thin-ship theory
-        theory, lin = _thin_ship_theory(hull, xs, ys, mean, inside, ref, z_still)
-        summary["thin_ship_theory"] = lin
+    c_w = None
+    if theory is None and hull is not None and "froude" in ref and dim == 3:  # a ship: thin-ship theory
+        theory, summary["thin_ship_theory"], c_w = _thin_ship_theory(cfg, hull, xs, ys, mean, inside, ref, z_still)
     reference_cuts = None
     if theory is not None:
         reference_cuts = {label: (x, theory[:, int(np.argmin(np.abs(ys - y)))]) for (label, x, _, _), y
@@ -220,11 +228,11 @@ def post(run_dir, window_start: float | None = None, cuts_y=(), slab_x: float | 
                                 "mean_u": "m/s", "rho_min": "kg/m^3", "rho_max": "kg/m^3", "fluid_volume": "m^3",
                                 "volume_in": "m^3", "volume_out": "m^3", "eta_max": "m", "eta_mean": "m",
                                 "eta_inflow": "m", "eta_patch": "m", "front_x": "m"})
-    if "c_total" in table and "michell_c_w" in ref:  # a ship: its pressure drag against thin-ship theory
+    if "c_total" in table and c_w is not None:  # a ship: its pressure drag against Michell
         sel = table["time"] >= chosen[0][1] - 1e-12
         summary["resistance"] = {"froude": ref.get("froude"), "window": summary["window"],
                                  "c_pressure_mean": float(np.mean(table["c_total"][sel])),
-                                 "c_w_michell": float(ref["michell_c_w"])}
+                                 "c_w_michell": c_w}
     if dim == 3:
         path, t = files[-1]
         load_snapshot(model, path, t)

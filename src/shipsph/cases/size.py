@@ -48,8 +48,7 @@ FIT_PARTICLES = 60_000
 @dataclass(frozen=True)
 class Size:
     """The counts of one case at one resolution n; ``estimated_from``: the two resolutions an
-    extrapolated size was fitted to (None: built and counted). ``dx``: the particle spacing;
-    ``heights``: the z of the fluid particles and of the near-wall ones, of the build that
+    extrapolated size was fitted to (None: built and counted). ``heights``: the z of the fluid particles and of the near-wall ones, of the build that
     gave the counts (at ``heights_dx``), which the layered estimate splits."""
 
     dim: int
@@ -60,7 +59,6 @@ class Size:
     wall_elements: float
     near_wall: float
     dt: float
-    dx: float
     estimated_from: tuple[int, int] | None = None
     layers: Layers | None = field(default=None, repr=False, compare=False)
     heights: tuple[np.ndarray, np.ndarray] | None = field(default=None, repr=False, compare=False)
@@ -93,30 +91,30 @@ def counted(cfg: Config) -> Size:
     dt = time_step(m.kernel.h_ref, m.scheme.c0, cfg.numerics.cfl, m.scheme.alpha, m.scheme.dim, None)
     return Size(m.scheme.dim, m.options.precision, m.store.n, int(np.count_nonzero(fluid)),
                 int(np.count_nonzero(fluid & coarse_particles(m))), m.walls.n, int(np.count_nonzero(near)), dt,
-                m.options.dx, layers=m.layers, heights=(z[fluid], z[near]), heights_dx=m.options.dx)
+                layers=m.layers, heights=(z[fluid], z[near]), heights_dx=m.options.dx)
 
 
-def size(cfg: Config, like: Size | None = None) -> Size:
+def size(cfg: Config, uniform: Size | None = None, quick: bool = False) -> Size:
     """The case's counts at its resolution: exact up to EXACT_PARTICLES, estimated above.
-    ``like``: the size of the same case on its uniform lattice, when ``cfg`` is the layered
-    lattice shown beside it (``shipsph check``): built when the uniform one was, split from it
-    if not (quicker than its own estimate, and less accurate: 4 % at the towing case's default)."""
+    For a layered ``cfg``: ``uniform``, the same case's uniform size when it is known already
+    (built -> this one is built too; estimated -> this one is split from it when it is large);
+    ``quick``: split from that estimate without building even a small layered lattice at n (the
+    lattice ``shipsph check`` shows beside the uniform one: 4 % at the towing case's default)."""
     key = resolution_key(cfg)
     n = getattr(cfg.geometry, key)
-    layered = bool(getattr(cfg.geometry, "layered", False))
-    if like is not None and like.estimated_from is None:
+    if uniform is not None and uniform.estimated_from is None:
         return counted(cfg)
     probe_n, probe = _probe(cfg, key, n)
     if probe_n == n:
         return probe
-    if like is not None:  # the other lattice beside a uniform estimate: split from it, no build at n
-        return _split(like, probe.layers, n / probe_n)
+    if quick and uniform is not None:
+        return _split(uniform, probe.layers, n / probe_n)
     if probe.particles * (n / probe_n) ** probe.dim <= EXACT_PARTICLES:
         return counted(cfg)
-    if not layered:
+    if not getattr(cfg.geometry, "layered", False):
         return _extrapolated(cfg, key, n, probe_n, probe)
-    like = size(apply_overrides(cfg, ["geometry.layered=false"]))
-    return counted(cfg) if like.estimated_from is None else _split(like, probe.layers, n / probe_n)
+    uniform = uniform or size(apply_overrides(cfg, ["geometry.layered=false"]))
+    return counted(cfg) if uniform.estimated_from is None else _split(uniform, probe.layers, n / probe_n)
 
 
 def _probe(cfg: Config, key: str, n: int) -> tuple[int, Size]:
@@ -147,7 +145,7 @@ def _fit(n_a: int, q_a: float, n_b: int, q_b: float, power: int, n: float) -> fl
 
 
 def _extrapolated(cfg: Config, key: str, n: int, probe_n: int, probe: Size) -> Size:
-    """A uniform lattice at n from two builds, of about FIT_PARTICLES and 0.3 of that."""
+    """A uniform lattice at n from two builds: n_b of about FIT_PARTICLES and n_a below it."""
     d = probe.dim
     n_b = max(probe_n + 1, int((FIT_PARTICLES * probe_n**d / probe.particles) ** (1.0 / d)))
     # the lower build at n_b/2, or the probe's when it is not much coarser (one build fewer)
@@ -156,7 +154,7 @@ def _extrapolated(cfg: Config, key: str, n: int, probe_n: int, probe: Size) -> S
     b = counted(_at(cfg, key, n_b))
     fit = lambda name, p: _fit(n_a, getattr(a, name), n_b, getattr(b, name), p, n)  # noqa: E731
     return Size(d, b.precision, fit("particles", d), fit("fluid", d), 0.0, fit("wall_elements", d - 1),
-                fit("near_wall", d - 1), b.dt * n_b / n, b.dx * n_b / n, estimated_from=(n_a, n_b),
+                fit("near_wall", d - 1), b.dt * n_b / n, estimated_from=(n_a, n_b),
                 heights=b.heights, heights_dx=b.heights_dx)
 
 
@@ -185,8 +183,7 @@ def _split(uniform: Size, probe_layers: Layers | None, scale: float) -> Size:
     keep = f + (1.0 - f) * thin
     return replace(uniform, particles=uniform.particles * keep, fluid=uniform.fluid * keep,
                    coarse_fluid=uniform.fluid * (1.0 - f) * thin,
-                   near_wall=uniform.near_wall * (f_near + (1.0 - f_near) * thin), layers=layers,
-                   estimated_from=uniform.estimated_from or (0, 0))
+                   near_wall=uniform.near_wall * (f_near + (1.0 - f_near) * thin), layers=layers)
 
 
 def describe(cfg: Config, s: Size, threads: int) -> dict:

@@ -20,9 +20,7 @@ from shipsph.cases.channel import Channel, relaxation_length, stream_model, stre
 from shipsph.cases.common import G, RHO0, case_layers, lattice_unit, whole
 from shipsph.cases.hulls import HullShape, hull_probes, placed_hull, scaled_hull
 from shipsph.config import Config, NumericsConfig, RunConfig, StartupConfig, spec
-from shipsph.diagnostics.thin_ship import michell
 from shipsph.geometry import particulars
-from shipsph.geometry.offsets import hull_offsets, wigley_offsets
 from shipsph.simulation import Simulation
 
 
@@ -63,14 +61,9 @@ def build_towing(cfg: Config) -> Simulation:
     probes.update(hull_cols)
     probes["c_total"] = lambda m: force(m, 0) / (0.5 * RHO0 * U**2 * wetted)
     x_fp = float(hull.bounds[0][0])
-    exact = (L, g.beam, T) if g.hull == "wigley" else None
-    # the offsets of the hull as floated (waterline at z = 0); the Wigley's formula for the Wigley
-    offsets = wigley_offsets(*exact) if exact else hull_offsets(hull.translated([0.0, 0.0, -H]))
-    c_w = michell(offsets, [g.froude], L, p.wetted_surface, depth=H, wigley=exact)[0].c_w
     reference = {"z_still": H, "U": U, "x_fp": x_fp, "length": L, "wetted_surface_half": wetted,
                  "displaced_volume_half": 0.5 * p.volume, "cuts_y": [0.12 * L, 0.18 * L, 0.24 * L],
-                 "transverse_wavelength": 2 * math.pi * U**2 / G, "froude": g.froude,
-                 "michell_c_w": c_w}  # thin-ship theory at the tank's depth
+                 "transverse_wavelength": 2 * math.pi * U**2 / G, "froude": g.froude}
     sim = Simulation(model, cfg, probes, reference=reference)
     sim.hull = hull
     return sim

@@ -173,23 +173,20 @@ def _check(args) -> int:
     cfg = cases.load_config(args.case, args.set)
     threads = get_threads()
     layered = getattr(cfg.geometry, "layered", None)
-    other = None if layered is None else cases.load_config(args.case, args.set + [f"geometry.layered={str(not layered).lower()}"])
-    other_size: object = None
-    if layered:  # the uniform lattice first: the layered one is built if it was, split from it if not
-        try:
-            other_size = size(other)
-        except ConfigError as exc:
-            other_size = exc
-    counts = size(cfg, like=other_size if isinstance(other_size, Size) else None)
+    if layered is None:
+        counts, beside = size(cfg), None
+    else:  # the same case on the other lattice beside it (a layered one split from the uniform estimate)
+        other = cases.load_config(args.case, args.set + [f"geometry.layered={str(not layered).lower()}"])
+        if layered:
+            beside = _or_error(lambda: size(other))
+            counts = size(cfg, uniform=beside if isinstance(beside, Size) else None)
+        else:
+            counts = size(cfg)
+            beside = _or_error(lambda: size(other, uniform=counts, quick=True))
     out = {"case": cfg.case, **describe(cfg, counts, threads)}
-    if other is not None:  # the same case on the other lattice
-        if other_size is None:
-            try:
-                other_size = size(other, like=counts)
-            except ConfigError as exc:
-                other_size = exc
-        out["uniform" if layered else "layered"] = (describe(other, other_size, threads) if isinstance(other_size, Size)
-                                                    else {"error": str(other_size)})
+    if beside is not None:
+        out["uniform" if layered else "layered"] = (describe(other, beside, threads) if isinstance(beside, Size)
+                                                    else {"error": str(beside)})
     out["config_sha256"] = cfg.digest()
     print(json.dumps(out, indent=1))
     planned, available = counts.planned_bytes(), memory.available_bytes()
@@ -199,6 +196,14 @@ def _check(args) -> int:
         _say(f"shipsph: error: a run would be refused: {cases.too_large(cfg, exc)}")
         return 2
     return 0
+
+
+def _or_error(compute):
+    """compute() or the ConfigError it raised (shown in place of its result)."""
+    try:
+        return compute()
+    except ConfigError as exc:
+        return exc
 
 
 def _cases(args) -> int:

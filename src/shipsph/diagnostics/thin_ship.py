@@ -103,13 +103,24 @@ def _depth_weights(z_nodes: np.ndarray, k: np.ndarray, depth: float) -> np.ndarr
 
 def kochin(offsets, kappa: np.ndarray, k: np.ndarray, depth: float) -> np.ndarray:
     """F at each (kappa = k cos(theta), k) for the offsets' bilinear interpolant."""
-    x, z, f = offsets.x, offsets.z, offsets.f
-    v = _depth_weights(z, k, depth)  # (m, nz)
-    w = _hat_weights(x, 1j * kappa)  # (m, nx)
-    # int f_x e^(i kappa x) dx = [f e^(i kappa x)] - i kappa int f e^(i kappa x) dx
-    ends = np.exp(1j * kappa * x[-1])[:, None] * f[-1][None, :] - np.exp(1j * kappa * x[0])[:, None] * f[0][None, :]
-    along = ends - 1j * kappa[:, None] * (w @ f)
-    return np.einsum("ml,ml->m", along, v)
+    along = _along(offsets.x, offsets.f, 1j * kappa)
+    return np.einsum("ml,ml->m", along, _depth_weights(offsets.z, k, depth))
+
+
+def _along(x: np.ndarray, f: np.ndarray, s: np.ndarray) -> np.ndarray:
+    """int f_x exp(s x) dx on each waterline of the offsets f (nx, nz), for each rate s (m,):
+    (m, nz), by parts, [f e^(s x)] - s int f e^(s x) dx, the end values (a transom) kept."""
+    ends = np.exp(s * x[-1])[:, None] * f[-1][None, :] - np.exp(s * x[0])[:, None] * f[0][None, :]
+    return ends - s[:, None] * (_hat_weights(x, s) @ f)
+
+
+def _dispersion_slope(k: np.ndarray, depth: float):
+    """tanh(kh) (1 - 2kh / sinh 2kh): |dD/dk| / g on the dispersion curve (1 in deep water),
+    written with decaying exponentials only."""
+    if not math.isfinite(depth):
+        return 1.0
+    kh = k * depth
+    return np.tanh(kh) * (1.0 - 4.0 * kh * np.exp(-2.0 * kh) / (1.0 - np.exp(-4.0 * kh)))
 
 
 def wigley_kochin(length: float, beam: float, draft: float, kappa: np.ndarray, k: np.ndarray,
@@ -175,12 +186,7 @@ def michell_resistance(offsets, speed: float, depth: float = math.inf, g: float 
     sec, w, k = sec[ok], w[ok], k[ok]
     kappa = k / sec
     F = wigley_kochin(*wigley, kappa, k, depth) if wigley else kochin(offsets, kappa, k, depth)
-    if math.isfinite(depth):
-        kh = k * depth
-        bracket = np.tanh(kh) * (1.0 - 2.0 * kh / np.sinh(np.minimum(2.0 * kh, 700.0)))
-    else:
-        bracket = 1.0
-    integrand = k**2 / sec * np.abs(F) ** 2 / bracket
+    integrand = k**2 / sec * np.abs(F) ** 2 / _dispersion_slope(k, depth)
     return float(4.0 * rho * speed**2 / math.pi * np.sum(w * integrand))
 
 
@@ -214,10 +220,8 @@ def ship_elevation(offsets, xs, ys, *, speed: float, depth: float = math.inf, g:
     mu = damping * g / speed
     grid = SpectralGrid.around(xs, ys, 0.0, lam, wavelengths)
     alpha = grid.kx[:, 0]
-    x, z, f = offsets.x, offsets.z, offsets.f
-    # M_l(alpha) = int f_x exp(-i alpha x) dx on each waterline, by parts as in ``kochin``
-    ends = np.exp(-1j * alpha * x[-1])[:, None] * f[-1][None, :] - np.exp(-1j * alpha * x[0])[:, None] * f[0][None, :]
-    along = ends + 1j * alpha[:, None] * (_hat_weights(x, -1j * alpha) @ f)
+    z = offsets.z
+    along = _along(offsets.x, offsets.f, -1j * alpha)  # M_l(alpha) = int f_x exp(-i alpha x) dx
     q = np.empty(grid.k_abs.shape, dtype=complex)
     rows = max(1, 2_000_000 // (grid.k_abs.shape[1] * z.size))  # bounded memory: (rows x n_y, n_z) weights
     for i in range(0, alpha.size, rows):
@@ -261,14 +265,8 @@ def wave_elevation(offsets, xs, ys, *, speed: float, x_centre: float, depth: flo
     sec, w, k = sec[ok], w[ok], k[ok]
     taper = np.clip((k_max - k) / (k_max / 3.0), 0.0, 1.0)
     taper = 0.5 - 0.5 * np.cos(math.pi * taper)
-    kappa = k / sec
-    if math.isfinite(depth):
-        kh = k * depth
-        bracket = np.tanh(kh) * (1.0 - 4.0 * kh * np.exp(-2.0 * kh) / (1.0 - np.exp(-4.0 * kh)))
-    else:
-        bracket = 1.0
-    q = 2.0 * speed * np.conj(kochin(offsets, kappa, k, depth))
-    amp = -(speed / (math.pi * g)) * w * taper * k**2 / sec * q / bracket
+    q = 2.0 * speed * np.conj(kochin(offsets, k / sec, k, depth))
+    amp = -(speed / (math.pi * g)) * w * taper * k**2 / sec * q / _dispersion_slope(k, depth)
     sin = np.sqrt(1.0 - 1.0 / sec**2)
     xs, ys = np.asarray(xs, dtype=float), np.asarray(ys, dtype=float)
     Y = ys[None, :, None]

@@ -41,12 +41,14 @@ class Layers:
     p dx = q dx_c: lengths that are multiples of it hold both lattices exactly, and a shift by
     it maps each onto itself."""
 
-    def __init__(self, dx: float, z_interface: float, ratio: str = "3:2"):
+    def __init__(self, dx: float, z_interface: float, ratio: str = "3:2",
+                 placement: tuple[float, float, float] | None = None):
         p, q = LAYER_RATIOS[ratio]
         self.dx, self.z_interface, self.ratio = float(dx), float(z_interface), ratio
         self.dx_coarse = p * self.dx / q
         self.period = p * self.dx
-        self.placement: tuple[float, float, float] | None = None
+        # (z_surface, z_bottom, depth) of ``below_surface``: what places the interface at another dx
+        self.placement = placement
 
     @classmethod
     def below_surface(cls, dx: float, z_surface: float, z_bottom: float, depth: float,
@@ -58,9 +60,7 @@ class Layers:
         if levels < 1:
             raise ValueError(f"an interface {depth:g} m below the surface leaves less than one coarse period "
                              f"({period:g} m) of water above the bottom")
-        layers = cls(dx, z_bottom + levels * period, ratio)
-        layers.placement = (z_surface, z_bottom, depth)  # what places it at another dx (shipsph check)
-        return layers
+        return cls(dx, z_bottom + levels * period, ratio, placement=(z_surface, z_bottom, depth))
 
     def commensurate(self, length: float) -> bool:
         return abs(length / self.period - round(length / self.period)) < 1e-6
