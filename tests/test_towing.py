@@ -58,6 +58,8 @@ def test_towed_wigley_starts_smoothly_without_leaks(tmp_path):
     assert summary["resistance"]["c_w_michell"] == pytest.approx(theory, rel=1e-3)
     assert summary["resistance"]["froude"] == 0.3
     assert math.isfinite(summary["resistance"]["c_pressure_mean"])
+    # and the wave resistance of the mean cuts (a 0.25 s start-up: only that it is measured)
+    assert summary["resistance"]["c_w_cuts"] >= 0.0 and len(summary["resistance"]["c_w_cuts_per_cut"]) == 3
     # and its far-field waves by thin-ship theory, on the same grid (a map beside the run's)
     lin = summary["thin_ship_theory"]
     assert lin["eta_rms_theory"] > 0 and math.isfinite(lin["rms_difference_over_rms"])

@@ -26,7 +26,8 @@ from shipsph.cases import build, load_config
 from shipsph.config import ConfigError
 from shipsph.diagnostics import elevation, vorticity
 from shipsph.diagnostics.linear_waves import patch_elevation
-from shipsph.diagnostics.thin_ship import michell, wave_elevation
+from shipsph.diagnostics.cut_resistance import cut_resistance
+from shipsph.diagnostics.thin_ship import RHO, michell, wave_elevation
 from shipsph.diagnostics.waves import WaveField, cusp_angle, wave_cut, wavelength
 from shipsph.files import write_text_atomic
 from shipsph.geometry import winding_number
@@ -132,6 +133,24 @@ def _thin_ship_theory(cfg, hull, xs, ys, mean, inside, ref: dict, z_still: float
     return theory, lin, c_w
 
 
+def _cuts_resistance(xs, cuts_y, cuts, ref: dict, hull) -> dict:
+    """C_w from the run's mean longitudinal cuts (``cut_resistance``, Sharma's tail correction
+    on), the full hull's, on the wetted surface at rest; the cuts taken over the x range where
+    every one of them has water."""
+    etas = np.array([eta for _, _, eta, _ in cuts])
+    ok = np.all(np.isfinite(etas), axis=0)
+    first, last = int(np.argmax(ok)), len(ok) - int(np.argmax(ok[::-1]))
+    if not ok[first:last].all() or last - first < 8:
+        return {"c_w_cuts": None, "c_w_cuts_note": "a cut has no water over part of its length"}
+    lo, hi = hull.bounds
+    speed, surface = float(ref["U"]), 2.0 * float(ref["wetted_surface_half"])
+    res = cut_resistance(xs[first:last], cuts_y, etas[:, first:last], speed=speed, x_centre=0.5 * (float(lo[0]) + float(hi[0])),
+                         depth=float(ref.get("z_still", math.inf)))
+    scale = 0.5 * RHO * speed**2 * surface  # C_w does not depend on rho: R_w is computed with RHO too
+    return {"c_w_cuts": res.r_w / scale, "c_w_cuts_per_cut": [r / scale for r in res.per_cut],
+            "cuts_y": [float(y) for y in cuts_y], "cuts_theta_max_deg": res.theta_max_deg}
+
+
 def post(run_dir, window_start: float | None = None, cuts_y=(), slab_x: float | None = None) -> dict:
     """Recompute the wave field and figures of a finished (or running) run.
 
@@ -232,7 +251,7 @@ def post(run_dir, window_start: float | None = None, cuts_y=(), slab_x: float | 
         sel = table["time"] >= chosen[0][1] - 1e-12
         summary["resistance"] = {"froude": ref.get("froude"), "window": summary["window"],
                                  "c_pressure_mean": float(np.mean(table["c_total"][sel])),
-                                 "c_w_michell": c_w}
+                                 "c_w_michell": c_w, **_cuts_resistance(xs, cuts_y, cuts, ref, hull)}
     if dim == 3:
         path, t = files[-1]
         load_snapshot(model, path, t)

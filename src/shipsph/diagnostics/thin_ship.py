@@ -236,6 +236,30 @@ def ship_elevation(offsets, xs, ys, *, speed: float, depth: float = math.inf, g:
     return grid.on_output(np.real(np.fft.ifft2(eta_hat)))
 
 
+def free_wave_amplitude(offsets, sec_theta: np.ndarray, k: np.ndarray, speed: float, depth: float = math.inf,
+                        g: float = G) -> np.ndarray:
+    """A(theta) [m/rad] of the thin ship's free waves, eta_w = Re int A exp(i k (x cos theta +
+    y sin theta)) d theta over (-pi/2, pi/2) behind the hull (``wave_elevation``):
+    A = -(U / (pi g)) k^2 cos(theta) Q / [tanh kh (1 - 2kh/sinh 2kh)], Q = 2 U conj(F)."""
+    q = 2.0 * speed * np.conj(kochin(offsets, k / sec_theta, k, depth))
+    return -(speed / (math.pi * g)) * k**2 / sec_theta * q / _dispersion_slope(k, depth)
+
+
+def resistance_of_waves(sec_theta: np.ndarray, weights: np.ndarray, amplitude: np.ndarray, speed: float,
+                        depth: float = math.inf, g: float = G, rho: float = RHO) -> float:
+    """The wave resistance [N] that a symmetric free-wave system A(theta) carries away (Havelock's
+    energy relation; theta nodes on [0, pi/2) with quadrature ``weights``, A even in theta):
+
+        R = (pi rho g^2 / U^2) int_0^(pi/2) |A|^2 tanh kh (1 - 2kh/sinh 2kh) / (k^2 cos theta) d theta,
+
+    in deep water (pi rho U^2 / 2) int_(-pi/2)^(pi/2) |A|^2 cos^3(theta) d theta. With A from
+    ``free_wave_amplitude`` it is Michell's integral term by term (tested); the wave-cut
+    method (``cut_resistance``) measures A instead."""
+    k = wave_numbers(np.asarray(sec_theta, dtype=float), g / speed**2, depth)
+    integrand = np.abs(amplitude) ** 2 * _dispersion_slope(k, depth) * sec_theta / k**2
+    return float(math.pi * rho * g**2 / speed**2 * np.sum(weights * integrand))
+
+
 def wave_elevation(offsets, xs, ys, *, speed: float, x_centre: float, depth: float = math.inf, g: float = G,
                    k_max: float | None = None) -> np.ndarray:
     """The thin ship's far-field waves [m] on the grid xs (n_x,) x ys (n_y,): Havelock's form,
@@ -265,8 +289,7 @@ def wave_elevation(offsets, xs, ys, *, speed: float, x_centre: float, depth: flo
     sec, w, k = sec[ok], w[ok], k[ok]
     taper = np.clip((k_max - k) / (k_max / 3.0), 0.0, 1.0)
     taper = 0.5 - 0.5 * np.cos(math.pi * taper)
-    q = 2.0 * speed * np.conj(kochin(offsets, k / sec, k, depth))
-    amp = -(speed / (math.pi * g)) * w * taper * k**2 / sec * q / _dispersion_slope(k, depth)
+    amp = w * taper * free_wave_amplitude(offsets, sec, k, speed, depth, g)
     sin = np.sqrt(1.0 - 1.0 / sec**2)
     xs, ys = np.asarray(xs, dtype=float), np.asarray(ys, dtype=float)
     Y = ys[None, :, None]
