@@ -14,11 +14,10 @@ $(BIN)/shipsph: pyproject.toml
 
 venv: $(BIN)/shipsph
 
-# the main job: a Wigley towed at Fr = 0.3 (examples/towing_quick.toml, ~10 min on 2 cores), then
-# its wave field, cuts and thin-ship theory beside it in $(OUT)/post
+# the main job: a Wigley towed at Fr = 0.3 (examples/towing_quick.toml, ~10 min on 2 cores); a ship
+# run ends with its wave report in $(OUT)/post (report.md, the wave field, cuts, hull profile, C_w)
 run: venv
 	$(BIN)/shipsph run examples/towing_quick.toml --out $(OUT) --figure
-	$(BIN)/shipsph post $(OUT)
 
 # one pytest worker per core (at most 4), tests handed out in file order and stolen by an idle worker
 WORKERS := -n auto --maxprocesses 4 --dist worksteal

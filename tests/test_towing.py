@@ -13,28 +13,34 @@ COARSE = ["geometry.draft_over_dx=2", "run.progress=false", "geometry.depth=0.25
 
 
 def test_towed_wigley_starts_smoothly_without_leaks(tmp_path):
+    """`shipsph run towing` (the CLI, as a user runs it), which ends with the wave report."""
+    from shipsph.cli.main import main
+    from shipsph.postprocess import read_table
+
     sim = build("towing", COARSE)
     m = sim.model
     assert m.walls.n_bodies == 2 and m.openings is not None
-    res = sim.run(tmp_path / "tow")
-    n = res.column("n_particles")
+    args = ["run", "towing", "--out", str(tmp_path / "tow")]
+    for item in COARSE:
+        args += ["--set", item]
+    assert main(args) == 0
+    res = read_table(tmp_path / "tow" / "diagnostics.csv")
+    n = res["n_particles"]
     assert np.all(n == n[0])  # during the ramp nothing reaches the outflow yet: no particle lost or made
-    vol = res.column("fluid_volume")
+    vol = res["fluid_volume"]
     assert np.max(np.abs(vol / vol[0] - 1.0)) < 0.005
-    assert np.all(res.column("inside_hull") == 0)
-    u = res.column("mean_u")
+    assert np.all(res["inside_hull"] == 0)
+    u = res["mean_u"]
     assert np.all(np.diff(u) > 0)  # the stream accelerates as imposed
     stream = sim.model.openings.stream
-    assert abs(u[-1] / stream.velocity(res.column("time")[-1]) - 1.0) < 0.05
-    fx = res.column("fx_hull")
+    assert abs(u[-1] / stream.velocity(res["time"][-1]) - 1.0) < 0.05
+    fx = res["fx_hull"]
     assert np.all(fx[1:] > 0) and fx[-1] > fx[1]  # the water pushes the hull downstream, more as it speeds up
-    assert res.column("max_u").max() < 1.5 * stream.velocity(res.column("time")[-1])
+    assert res["max_u"].max() < 1.5 * stream.velocity(res["time"][-1])
 
     # the wave pattern from the saved output, with the columns through the hull masked
-    from shipsph.cli.main import main
     from shipsph.geometry import winding_number
 
-    assert main(["post", str(tmp_path / "tow")]) == 0
     waves = np.load(tmp_path / "tow" / "post" / "waves.npz")
     X, Y = np.meshgrid(waves["xs"], waves["ys"], indexing="ij")
     pts = np.stack([X.ravel(), Y.ravel(), np.full(X.size, 0.25)], axis=1)
@@ -64,3 +70,13 @@ def test_towed_wigley_starts_smoothly_without_leaks(tmp_path):
     lin = summary["thin_ship_theory"]
     assert lin["eta_rms_theory"] > 0 and math.isfinite(lin["rms_difference_over_rms"])
     assert (tmp_path / "tow" / "post" / "elevation_linear_theory.png").is_file()
+    # the report's files: the cuts and the hull profile as numbers, report.md naming them
+    post = tmp_path / "tow" / "post"
+    cuts = np.genfromtxt(post / "wave_cuts.csv", delimiter=",", names=True)
+    assert len(cuts.dtype.names) == 7 and np.all(np.isfinite(cuts["x"]))  # x, then run and theory per cut
+    prof = np.genfromtxt(post / "hull_profile.csv", delimiter=",", names=True)
+    assert prof.dtype.names == ("x_over_L", "eta_g_over_U2")
+    assert prof["x_over_L"].min() >= -0.05 and prof["x_over_L"].max() <= 1.05 and prof.size > 10
+    report = (post / "report.md").read_text()
+    assert "Wigley (formula) at Fr = 0.3" in report and "T/dx = 2" in report
+    assert f"{summary['resistance']['c_w_michell']:.3g}" in report and "`hull_profile.csv`" in report

@@ -6,11 +6,16 @@ grid), each snapshot refills its particles, ``diagnostics.csv`` gives the time s
 
     waves.npz             the eta grid (xs, ys), its time mean and RMS over the window
     elevation.png         top view of the mean eta (3D) or the mean profile eta(x) (2D)
-    wave_cuts.png         longitudinal cuts at the requested y (3D) with their RMS band
+    wave_cuts.png, .csv   longitudinal cuts at the requested y (3D) with their RMS band (and
+                          the linear theory's cuts where there is one)
+    hull_profile.png, .csv  (ships) the mean wave profile along the hull's outer side,
+                          eta g / U^2 against x / L from the bow
     time_series.png       the diagnostics columns against time
     transverse_cut.png    (3D) the particles of a slab x = const coloured by |vorticity|
     summary.json          the window, and the measured wavelength / Kelvin angle against
-                          theory where the case has a reference
+                          theory where the case has a reference; for ships the resistance:
+                          pressure drag, C_w from the cuts, Michell's C_w
+    report.md             (ships, written by ``shipsph run``) ``shipsph.report``
 """
 
 from __future__ import annotations
@@ -108,6 +113,17 @@ def _patch_measures(xs, ys, mean, ref: dict, window: tuple[float, float], dim: i
     return out, line
 
 
+def _ship_offsets(cfg, hull, ref: dict, z_still: float):
+    """The hull's offsets in the run's frame (waterline at z = 0) and, for the Wigley, (L, B, T)
+    for thin-ship theory's closed form (None for a mesh, whose offsets are sampled)."""
+    lo, hi = hull.bounds
+    g = cfg.geometry
+    exact = (float(ref["length"]), g.beam, g.draft) if g.hull == "wigley" else None
+    if exact:
+        return wigley_offsets(*exact).shifted(0.5 * (float(lo[0]) + float(hi[0]))), exact
+    return hull_offsets(hull.translated([0.0, 0.0, -z_still])), None
+
+
 def _thin_ship_theory(cfg, hull, xs, ys, mean, inside, ref: dict, z_still: float):
     """Thin-ship theory for a ship run: its far-field waves on the run's grid (``thin_ship.
     wave_elevation``, the waves the grid can hold), how far the run's mean field is from them
@@ -116,11 +132,8 @@ def _thin_ship_theory(cfg, hull, xs, ys, mean, inside, ref: dict, z_still: float
     hull by its offsets."""
     lo, hi = hull.bounds
     x_c = 0.5 * (float(lo[0]) + float(hi[0]))
-    g = cfg.geometry
     length = float(ref["length"])
-    exact = (length, g.beam, g.draft) if g.hull == "wigley" else None
-    offsets = (wigley_offsets(*exact).shifted(x_c) if exact
-               else hull_offsets(hull.translated([0.0, 0.0, -z_still])))  # waterline at z = 0
+    offsets, exact = _ship_offsets(cfg, hull, ref, z_still)
     theory = wave_elevation(offsets, xs, ys, speed=float(ref["U"]), x_centre=x_c, depth=z_still)
     theory[inside] = np.nan
     behind = xs > float(hi[0]) + 0.5 * float(ref["transverse_wavelength"])
@@ -149,6 +162,30 @@ def _cuts_resistance(xs, cuts_y, cuts, ref: dict, hull) -> dict:
     scale = 0.5 * RHO * speed**2 * surface  # C_w does not depend on rho: R_w is computed with RHO too
     return {"c_w_cuts": res.r_w / scale, "c_w_cuts_per_cut": [r / scale for r in res.per_cut],
             "cuts_y": [float(y) for y in cuts_y], "cuts_theta_max_deg": res.theta_max_deg}
+
+
+def hull_profile(xs, ys, mean, offsets, x_bow: float, length: float, speed: float, distance: float,
+                 g: float = 9.81):
+    """The wave profile along the hull's outer side: the mean elevation at ``distance`` (one
+    particle spacing) outside the waterline y = f(x, 0) of the hull's ``offsets`` (linear in y
+    between the grid rows), at every grid column along the hull, as (x - x_bow) / L and
+    eta g / U^2. A fixed distance keeps the samples off the wall's own kernel layer and the
+    profile free of the steps that the nearest grid point would give."""
+    ys = np.asarray(ys, dtype=float)
+    along = (xs > offsets.x[0]) & (xs < offsets.x[-1])
+    y = np.interp(xs[along], offsets.x, offsets.f[:, -1]) + distance
+    j = np.clip(np.searchsorted(ys, y) - 1, 0, ys.size - 2)
+    w = (y - ys[j]) / (ys[j + 1] - ys[j])
+    rows = np.flatnonzero(along)
+    eta = (1.0 - w) * mean[rows, j] + w * mean[rows, j + 1]
+    ok = np.isfinite(eta) & (y <= ys[-1])
+    return np.column_stack([(xs[rows][ok] - x_bow) / length, eta[ok] * g / speed**2])
+
+
+def _write_csv(path: Path, header: list[str], columns) -> None:
+    data = np.column_stack([np.asarray(c, dtype=float) for c in columns])
+    lines = [",".join(header)] + [",".join(f"{v:.8g}" for v in row) for row in data]
+    write_text_atomic(path, "\n".join(lines) + "\n")
 
 
 def post(run_dir, window_start: float | None = None, cuts_y=(), slab_x: float | None = None) -> dict:
@@ -239,6 +276,23 @@ def post(run_dir, window_start: float | None = None, cuts_y=(), slab_x: float | 
         plot_wave_cuts(cuts, out / "elevation.png", title, reference=reference_cuts, reference_label="linear theory")
     plot_wave_cuts(cuts, out / "wave_cuts.png", f"{cfg.case}: longitudinal wave cuts", reference=reference_cuts,
                    reference_label="linear theory")
+    header, columns = ["x"], [xs]
+    for (label, _, eta, _), y in zip(cuts, cuts_y):
+        header.append(f"eta_y{y:.4g}")
+        columns.append(eta)
+        if reference_cuts is not None:
+            header.append(f"eta_theory_y{y:.4g}")
+            columns.append(reference_cuts[label][1])
+    _write_csv(out / "wave_cuts.csv", header, columns)
+    if hull is not None and "froude" in ref and dim == 3:
+        prof = hull_profile(xs, ys, mean, _ship_offsets(cfg, hull, ref, z_still)[0], float(ref["x_fp"]),
+                            float(ref["length"]), float(ref["U"]), distance=dx)
+        _write_csv(out / "hull_profile.csv", ["x_over_L", "eta_g_over_U2"], prof.T)
+        plot_wave_cuts([(f"one spacing ({dx:.3g} m) outside the waterline", prof[:, 0], prof[:, 1], None)],
+                       out / "hull_profile.png", f"{cfg.case}: wave profile on the hull, Fr = {ref['froude']}",
+                       xlabel="x / L from the bow", ylabel="eta g / U^2")
+        summary["hull_profile"] = {"points": int(prof.shape[0]),
+                                   "max_eta_g_over_U2": float(prof[:, 1].max()) if prof.size else None}
     table = read_table(run_dir / "diagnostics.csv") if (run_dir / "diagnostics.csv").is_file() else {}
     if table:
         cols = [c for c in table if c not in ("time", "dt")]

@@ -35,6 +35,8 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument("--resume", default=None, metavar="auto|PATH",
                      help="continue from the newest valid checkpoint in OUT/checkpoints (auto) or from PATH")
     run.add_argument("--figure", action="store_true", help="save a picture of the final state")
+    run.add_argument("--no-report", action="store_true",
+                     help="ships: skip the wave report (post/ and post/report.md) written after the run")
     run.add_argument("--force", action="store_true",
                      help="build the case even if its estimated memory exceeds what this machine has free")
     post = sub.add_parser("post", help="recompute wave fields, cuts and figures from a run's saved output")
@@ -162,7 +164,27 @@ def _run(args) -> int:
         path = out / "final_state.png"
         plot_particles(result.view or sim.model, path, title=f"{cfg.case}, t = {sim.model.time:.3f} s")
         print(f"figure: {path}", file=sys.stderr)
+    if _is_ship(sim) and not args.no_report:
+        _report(out, comm.size)
     return 0
+
+
+def _is_ship(sim) -> bool:
+    return getattr(sim, "hull", None) is not None and "froude" in sim.reference and sim.model.scheme.dim == 3
+
+
+def _report(out: Path, ranks: int) -> None:
+    """A ship run ends with its wave report: what ``shipsph post`` makes, and report.md."""
+    from shipsph.backend import get_threads
+    from shipsph.postprocess import post
+    from shipsph.report import write_report
+
+    print("post-processing: wave field, cuts, hull profile, resistance ...", file=sys.stderr)
+    summary = post(out)
+    path = write_report(out, summary, threads=get_threads(), ranks=ranks)
+    res = summary.get("resistance", {})
+    print(f"report: {path} (C_T {res.get('c_pressure_mean', float('nan')):.3g}, C_w from the cuts "
+          f"{res.get('c_w_cuts') or float('nan'):.3g}, Michell {res.get('c_w_michell', float('nan')):.3g})", file=sys.stderr)
 
 
 def _check(args) -> int:

@@ -70,7 +70,7 @@ def plot_elevation_map(xs, ys, eta, path, title: str = "", lines=(), mirror: boo
 
 
 def plot_wave_cuts(cuts, path, title: str = "", reference=None, xlabel: str = "x [m]",
-                   reference_label: str = "reference") -> None:
+                   reference_label: str = "reference", ylabel: str = "eta [m]") -> None:
     """cuts: (label, x, eta, rms or None) longitudinal cuts, one panel each; reference:
     label -> (x, eta) data drawn on the panel of the same label (points, or a dashed line
     when it is as dense as the cut: a theory)."""
@@ -84,7 +84,7 @@ def plot_wave_cuts(cuts, path, title: str = "", reference=None, xlabel: str = "x
             style = dict(color="k", ls="--", lw=1.0) if len(rx) >= len(x) else dict(color="k", marker="o", ms=3, ls="")
             ax.plot(rx, rz, label=reference_label, **style)
         ax.axhline(0.0, color="0.6", lw=0.6)
-        ax.set_ylabel("eta [m]")
+        ax.set_ylabel(ylabel)
         ax.set_title(label, fontsize=10)
         ax.legend(fontsize=8, loc="upper right")
     axes[-1, 0].set_xlabel(xlabel)

@@ -1,0 +1,118 @@
+"""``report.md``: a ship run's wave report in one page, written by ``shipsph run`` after ``post``.
+
+What a naval architect reads first: the hull, the speed and the resolution, what the run cost,
+the resistance three ways (the hull's pressure drag, C_w from the wave cuts, Michell's C_w),
+the waves against thin-ship theory, the run's own checks (water inside the hull, the fluid
+volume), and which file holds what. Every number comes from the run folder: ``case.toml``,
+``status.json``, ``diagnostics.csv`` and ``post/summary.json``.
+"""
+
+from __future__ import annotations
+
+import json
+import platform
+from pathlib import Path
+
+import numpy as np
+
+from shipsph.cases import load_config
+from shipsph.files import write_text_atomic
+from shipsph.postprocess import read_table
+
+FILES = (
+    ("elevation.png", "top view of the mean wave elevation over the window"),
+    ("elevation_linear_theory.png", "thin-ship theory's far-field waves on the same grid"),
+    ("wave_cuts.png", "longitudinal cuts, the run's mean with its RMS band and the theory's"),
+    ("wave_cuts.csv", "the cuts as numbers (x [m], eta [m] per cut, run and theory)"),
+    ("hull_profile.png", "the wave profile along the hull's outer side"),
+    ("hull_profile.csv", "the same, x / L from the bow and eta g / U^2"),
+    ("time_series.png", "the diagnostics against time: hull forces, C_T, volume, max|u|"),
+    ("transverse_cut.png", "a slab of particles at x = const coloured by |vorticity|"),
+    ("waves.npz", "the eta grid, its time mean and RMS (numpy)"),
+    ("summary.json", "every number of this report"),
+)
+
+
+def cpu_name() -> str:
+    """The CPU's model name (/proc/cpuinfo on Linux), else what platform knows."""
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or "unknown CPU"
+
+
+def _fmt(v, digits: int = 3) -> str:
+    return "-" if v is None else f"{v:.{digits}g}"
+
+
+def write_report(run_dir, summary: dict, threads: int, ranks: int = 1) -> Path:
+    """Write RUN_DIR/post/report.md from the run folder and ``post``'s ``summary``; returns its path."""
+    run_dir = Path(run_dir)
+    cfg = load_config(str(run_dir / "case.toml"))
+    g = cfg.geometry
+    status = json.loads((run_dir / "status.json").read_text())
+    ref = json.loads((run_dir / "reference.json").read_text())
+    table = read_table(run_dir / "diagnostics.csv")
+    res = summary.get("resistance", {})
+    lin = summary.get("thin_ship_theory", {})
+    length, speed = float(ref["length"]), float(ref["U"])
+    dx = float(summary["dx"])
+    hull = "Wigley (formula)" if g.hull == "wigley" else str(g.hull)
+    vol = table.get("fluid_volume")
+    volume = f"{100 * (vol[-1] / vol[0] - 1):+.2f} % over the run" if vol is not None and vol.size else "-"
+    inside = int(np.max(table["inside_hull"])) if "inside_hull" in table else None
+    cuts = res.get("c_w_cuts_per_cut") or []
+    cut_text = ", ".join(f"{c:.3g}" for c in cuts)
+    ys = ", ".join(f"{y / length:.2g}" for y in res.get("cuts_y", []))
+    lines = [
+        f"# {cfg.case}: {hull} at Fr = {g.froude}",
+        "",
+        "| | |",
+        "|---|---|",
+        f"| hull | {hull}, L = {length:.4g} m, draft T = {g.draft:.4g} m |",
+        f"| speed | Fr = {g.froude}, U = {speed:.4g} m/s; tank depth {float(ref['z_still']):.4g} m |",
+        f"| resolution | T/dx = {g.draft_over_dx}, dx = {dx:.4g} m (L/dx = {length / dx:.0f})"
+        f"{', layered (geometry.layered)' if g.layered else ''} |",
+        f"| particles | {int(table['n_particles'][0]) if 'n_particles' in table else '-'} at the start, "
+        f"{status.get('n_particles', '-')} at the end |",
+        f"| simulated | {float(status['time']):.4g} s = {float(status['time']) * speed / length:.3g} L/U, "
+        f"{status['step']} steps |",
+        f"| cost | {float(status['wall_seconds']):.0f} s wall on {threads} thread(s){f' x {ranks} ranks' if ranks > 1 else ''}, "
+        f"{cpu_name()} |",
+        "",
+        f"## Resistance, time mean over t = {summary['window'][0]:.3g}-{summary['window'][1]:.3g} s",
+        "",
+        "| measure | C |",
+        "|---|---|",
+        f"| hull pressure drag C_T = F_x / (rho U^2 S / 2) | {_fmt(res.get('c_pressure_mean'))} |",
+        f"| wave resistance C_w from the cuts (y/L = {ys}) | {_fmt(res.get('c_w_cuts'))} (per cut {cut_text or '-'}) |",
+        f"| Michell's C_w (thin-ship theory, the tank's depth) | {_fmt(res.get('c_w_michell'))} |",
+        "",
+        "The SPH walls are free-slip: the pressure drag is wave resistance plus the wake's pressure",
+        "drag, no friction. The cuts measure the energy the waves carry away (Eggers/Sharma);",
+        "directions up to the grid's resolution are counted.",
+        "",
+        "## Waves",
+        "",
+        f"- Wave RMS behind the stern ({lin.get('region', '-')}): {_fmt(lin.get('eta_rms_run'))} m in the run, "
+        f"{_fmt(lin.get('eta_rms_theory'))} m by thin-ship theory; RMS difference {_fmt(lin.get('rms_difference_over_rms'))}"
+        " of the theory's.",
+        f"- Largest eta g / U^2 on the hull's side: {_fmt(summary.get('hull_profile', {}).get('max_eta_g_over_U2'))}.",
+        "",
+        "## Checks",
+        "",
+        f"- Particles inside the hull, most at any output: {inside if inside is not None else '-'}.",
+        f"- Fluid volume: {volume}.",
+        f"- Clamp events (particles put back out of a wall): {status.get('last_row', {}).get('clamp_events', '-')}.",
+        "",
+        "## Files in this folder",
+        "",
+    ]
+    post_dir = run_dir / "post"
+    lines += [f"- `{name}`: {what}" for name, what in FILES if (post_dir / name).is_file()]
+    path = post_dir / "report.md"
+    write_text_atomic(path, "\n".join(lines) + "\n")
+    return path
