@@ -80,3 +80,34 @@ def test_towed_wigley_starts_smoothly_without_leaks(tmp_path):
     report = (post / "report.md").read_text()
     assert "Wigley (formula) at Fr = 0.3" in report and "T/dx = 2" in report
     assert f"{summary['resistance']['c_w_michell']:.3g}" in report and "`hull_profile.csv`" in report
+
+
+def test_an_stl_hull_runs_end_to_end_with_its_report(tmp_path):
+    """DTMB 5415 (the shared closed STL, scaled to the 5.72 m model) at Fr = 0.28, a few steps at
+    T/dx = 2: `shipsph run` writes the whole report, with the hull named, its offsets sampled from
+    the mesh for thin-ship theory, and every number finite."""
+    import json
+    import math
+    from pathlib import Path
+
+    from shipsph.cli.main import main
+
+    stl = Path(__file__).resolve().parents[2] / "shared" / "validation-data" / "hulls" / "dtmb5415_fullscale_navaltoolbox.stl"
+    if not stl.is_file():
+        pytest.skip(f"{stl} not found")
+    args = ["run", "towing", "--out", str(tmp_path / "dtmb")]
+    for item in [f"geometry.hull={stl}", "geometry.length=5.72", "geometry.draft=0.248", "geometry.froude=0.28",
+                 "geometry.draft_over_dx=2", "geometry.depth=0.25", "geometry.half_width=0.3", "geometry.downstream=0.5",
+                 "run.t_end=0.05", "run.output_interval=0.025", "run.progress=false", "startup.pack_iterations=0"]:
+        args += ["--set", item]
+    assert main(args) == 0
+    post = tmp_path / "dtmb" / "post"
+    for name in ("report.md", "summary.json", "elevation.png", "elevation_linear_theory.png", "wave_cuts.png",
+                 "wave_cuts.csv", "hull_profile.png", "hull_profile.csv", "time_series.png", "transverse_cut.png"):
+        assert (post / name).is_file(), name
+    summary = json.loads((post / "summary.json").read_text())
+    res = summary["resistance"]
+    assert 1.0e-3 < res["c_w_michell"] < 1.6e-3  # Michell for the 5415 at Fr = 0.28 (1.29e-3 in deep water)
+    assert math.isfinite(res["c_pressure_mean"]) and res["c_w_cuts"] >= 0.0
+    assert summary["hull_profile"]["points"] > 20
+    assert "dtmb5415_fullscale_navaltoolbox.stl at Fr = 0.28" in (post / "report.md").read_text()

@@ -146,3 +146,21 @@ def test_parallelogram_elements_match_the_flat_wall_like_triangles(name):
     tank = walls_from_mesh(box_tank_quads(0.3, 0.2, 0.25, DX / 2), DX / 2)
     assert tank.area.sum() == pytest.approx(0.3 * 0.2 + 2 * 0.25 * (0.3 + 0.2), rel=1e-12)
     assert np.abs(tank.total_flux_vector() - [0, 0, -0.3 * 0.2]).max() < 1e-13
+
+
+def test_gamma_through_the_cell_list_equals_the_brute_force_one():
+    """gamma_near (the free-surface scan's) against gamma_at over every element: points in the
+    water, against the walls (where the sub-sampled quadrature acts) and outside the grid."""
+    from shipsph import cases
+    from shipsph.boundaries import gamma_at, gamma_near
+
+    m = cases.build("hydrostatic3d", ["startup.pack_iterations=0", "geometry.depth_over_dx=8"]).model
+    rng = np.random.default_rng(3)
+    lo = np.asarray(m.grid.origin)
+    hi = lo + np.asarray(m.grid.shape) * m.grid.cell
+    pts = lo[:, None] - 0.5 * m.grid.cell + (hi - lo + m.grid.cell)[:, None] * rng.random((3, 3000))
+    near = m.walls.pos[:, rng.integers(0, m.walls.n, 3000)] + 0.4 * m.options.dx * rng.standard_normal((3, 3000))
+    pts = np.hstack([pts, near])
+    a, b = gamma_at(pts, m.walls, m.kernel), gamma_near(pts, m.walls, m.kernel, m.gamma_table)
+    assert (a < 0.9).sum() > 1000  # many points feel a wall
+    assert np.max(np.abs(a - b)) < 1e-13

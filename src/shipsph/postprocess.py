@@ -28,7 +28,7 @@ from pathlib import Path
 import numpy as np
 
 from shipsph.cases import build, load_config
-from shipsph.config import ConfigError
+from shipsph.config import ConfigError, apply_overrides
 from shipsph.diagnostics import elevation, vorticity
 from shipsph.diagnostics.linear_waves import patch_elevation
 from shipsph.diagnostics.cut_resistance import cut_resistance
@@ -198,7 +198,8 @@ def post(run_dir, window_start: float | None = None, cuts_y=(), slab_x: float | 
     if not (run_dir / "case.toml").is_file():
         raise ConfigError(f"{run_dir}: not a run folder (no case.toml).")
     cfg = load_config(str(run_dir / "case.toml"))
-    sim = build(cfg)
+    # the snapshots replace the particles, so the case is built without packing its lattice
+    sim = build(apply_overrides(cfg, ["startup.pack_iterations=0"]))
     model = sim.model
     ref_path = run_dir / "reference.json"
     ref = dict(sim.reference)  # the rebuilt case's, completed by what the run wrote

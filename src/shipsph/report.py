@@ -60,7 +60,7 @@ def write_report(run_dir, summary: dict, threads: int, ranks: int = 1) -> Path:
     lin = summary.get("thin_ship_theory", {})
     length, speed = float(ref["length"]), float(ref["U"])
     dx = float(summary["dx"])
-    hull = "Wigley (formula)" if g.hull == "wigley" else str(g.hull)
+    hull = "Wigley (formula)" if g.hull == "wigley" else Path(g.hull).name
     vol = table.get("fluid_volume")
     volume = f"{100 * (vol[-1] / vol[0] - 1):+.2f} % over the run" if vol is not None and vol.size else "-"
     inside = int(np.max(table["inside_hull"])) if "inside_hull" in table else None

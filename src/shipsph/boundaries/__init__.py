@@ -2,7 +2,7 @@
 
 from shipsph.boundaries.clamp import clamp_to_walls, count_inside_walls
 from shipsph.boundaries.forces import body_forces, wall_pressure, wall_pressure_forces, wall_wetness
-from shipsph.boundaries.normal_flux import WallOptions, add_wall_terms, flat_wall_gamma, gamma_at
+from shipsph.boundaries.normal_flux import WallOptions, add_wall_terms, flat_wall_gamma, gamma_at, gamma_near
 from shipsph.boundaries.openings import OpenBoundaries, Stream, buffer_length, fluid_volume
 from shipsph.boundaries.symmetry import MirrorPlane
 from shipsph.boundaries.walls import WallElements, walls_from_mesh
@@ -13,6 +13,7 @@ __all__ = [
     "WallOptions",
     "add_wall_terms",
     "gamma_at",
+    "gamma_near",
     "flat_wall_gamma",
     "clamp_to_walls",
     "count_inside_walls",

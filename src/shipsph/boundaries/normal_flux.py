@@ -206,6 +206,45 @@ def _gamma_points(pts, wpos, wn, area, corners, size, quad, dim, r2max, mass, in
         out[i] = 1.0 + g
 
 
+@parallel
+def _gamma_points_cells(pts, pcell, shape, wstart, wpos, wn, area, corners, size, quad, dim, r2max, mass, inv_ds,
+                        omega, out):
+    for q in prange(pts.shape[1]):
+        xi, yi, zi = pts[0, q], pts[1, q], pts[2, q]
+        x0, x1, y0, y1, z0, z1 = cell_window(pcell[q], shape)
+        nx, ny = shape[0], shape[1]
+        g = 0.0
+        for jz in range(z0, z1):
+            for jy in range(y0, y1):
+                row = nx * (jy + ny * jz)
+                for k in range(wstart[row + x0], wstart[row + x1 + 1]):
+                    rx, ry, rz = wpos[0, k] - xi, wpos[1, k] - yi, wpos[2, k] - zi
+                    r2 = rx * rx + ry * ry + rz * rz
+                    if r2 >= r2max:
+                        continue
+                    dn = rx * wn[0, k] + ry * wn[1, k] + rz * wn[2, k]
+                    g += _gamma_element(dim, xi, yi, zi, k, wpos, wn, area, corners, size, quad, dn,
+                                        math.sqrt(r2), mass, inv_ds, omega)
+        out[q] = 1.0 + g
+
+
+def gamma_near(points: np.ndarray, walls, kernel: Kernel, table: GammaTable | None = None) -> np.ndarray:
+    """``gamma_at`` through the walls' cell list (``walls.sort_into(grid)`` done): the same
+    elements in the same order (equal to round-off, 2e-15, tests/test_walls.py), for the cost of
+    the elements within reach instead of all of them (the free-surface scan of a towing run
+    samples ~10^5 points against ~10^5 hull and tank elements)."""
+    grid = walls.cells.grid
+    if kernel.radius > grid.search_radius * (1 + 1e-12):
+        raise ValueError("the kernel's support exceeds the walls' cell grid")
+    table = table or GammaTable(kernel)
+    pts = np.ascontiguousarray(points, dtype=float)
+    out = np.empty(pts.shape[1])
+    _gamma_points_cells(pts, grid.cell_ids(pts), grid.shape_array, walls.cells.start, walls.pos, walls.normal,
+                        walls.area, walls.corners, walls.size, walls.quad, kernel.dim, kernel.radius**2, table.mass,
+                        table.inv_ds, table.omega, out)
+    return out
+
+
 def gamma_at(points: np.ndarray, walls, kernel: Kernel) -> np.ndarray:
     """Geometric gamma at arbitrary points (3, n) by brute force over all elements
     (no clipping): for tests, diagnostics and the free-surface colour function."""

@@ -13,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 
 from shipsph.backend import parallel, prange
-from shipsph.boundaries import gamma_at
+from shipsph.boundaries import gamma_near
 from shipsph.kernels import kernel_wf
 from shipsph.physics.params import INV_H2, KC, KID, R2
 
@@ -56,7 +56,7 @@ def colour(model, points: np.ndarray, wall_gamma: bool = True) -> np.ndarray:
     pts = np.ascontiguousarray(points, dtype=np.float64)
     _colour(pts, m.grid.cell_ids(pts), st.data, vol, m.cells.start, m.grid.shape_array, prm, out)
     if wall_gamma and m.walls.n:
-        out /= np.maximum(gamma_at(pts, m.walls, m.kernel), 0.05)
+        out /= np.maximum(gamma_near(pts, m.walls, m.kernel, m.gamma_table), 0.05)
     return out
 
 
