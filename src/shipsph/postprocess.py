@@ -32,7 +32,7 @@ from shipsph.config import ConfigError, apply_overrides
 from shipsph.diagnostics import elevation, vorticity
 from shipsph.diagnostics.linear_waves import patch_elevation
 from shipsph.diagnostics.cut_resistance import cut_resistance
-from shipsph.diagnostics.thin_ship import RHO, michell, wave_elevation
+from shipsph.diagnostics.thin_ship import G, RHO, michell, wave_elevation
 from shipsph.diagnostics.waves import WaveField, cusp_angle, wave_cut, wavelength
 from shipsph.files import write_text_atomic
 from shipsph.geometry import winding_number
@@ -124,7 +124,7 @@ def _ship_offsets(cfg, hull, ref: dict, z_still: float):
     return hull_offsets(hull.translated([0.0, 0.0, -z_still])), None
 
 
-def _thin_ship_theory(cfg, hull, xs, ys, mean, inside, ref: dict, z_still: float):
+def _thin_ship_theory(offsets, exact, hull, xs, ys, mean, inside, ref: dict, z_still: float):
     """Thin-ship theory for a ship run: its far-field waves on the run's grid (``thin_ship.
     wave_elevation``, the waves the grid can hold), how far the run's mean field is from them
     behind the stern (half a transverse wavelength on), where that form is exact, and Michell's
@@ -133,7 +133,6 @@ def _thin_ship_theory(cfg, hull, xs, ys, mean, inside, ref: dict, z_still: float
     lo, hi = hull.bounds
     x_c = 0.5 * (float(lo[0]) + float(hi[0]))
     length = float(ref["length"])
-    offsets, exact = _ship_offsets(cfg, hull, ref, z_still)
     theory = wave_elevation(offsets, xs, ys, speed=float(ref["U"]), x_centre=x_c, depth=z_still)
     theory[inside] = np.nan
     behind = xs > float(hi[0]) + 0.5 * float(ref["transverse_wavelength"])
@@ -165,7 +164,7 @@ def _cuts_resistance(xs, cuts_y, cuts, ref: dict, hull) -> dict:
 
 
 def hull_profile(xs, ys, mean, offsets, x_bow: float, length: float, speed: float, distance: float,
-                 g: float = 9.81):
+                 g: float = G):
     """The wave profile along the hull's outer side: the mean elevation at ``distance`` (one
     particle spacing) outside the waterline y = f(x, 0) of the hull's ``offsets`` (linear in y
     between the grid rows), at every grid column along the hull, as (x - x_bow) / L and
@@ -262,8 +261,11 @@ def post(run_dir, window_start: float | None = None, cuts_y=(), slab_x: float | 
             xl = np.array([xp, xs[-1]])
             lines = [("Kelvin wedge 19.47 deg", xl, (xl - xp) * wedge), ("fitted cusp line", *cusp_line)]
     c_w = None
-    if theory is None and hull is not None and "froude" in ref and dim == 3:  # a ship: thin-ship theory
-        theory, summary["thin_ship_theory"], c_w = _thin_ship_theory(cfg, hull, xs, ys, mean, inside, ref, z_still)
+    ship = theory is None and hull is not None and "froude" in ref and dim == 3
+    if ship:  # thin-ship theory from the hull's offsets, the same ones the hull profile follows
+        offsets, exact = _ship_offsets(cfg, hull, ref, z_still)
+        theory, summary["thin_ship_theory"], c_w = _thin_ship_theory(offsets, exact, hull, xs, ys, mean, inside, ref,
+                                                                     z_still)
     reference_cuts = None
     if theory is not None:
         reference_cuts = {label: (x, theory[:, int(np.argmin(np.abs(ys - y)))]) for (label, x, _, _), y
@@ -285,8 +287,8 @@ def post(run_dir, window_start: float | None = None, cuts_y=(), slab_x: float | 
             header.append(f"eta_theory_y{y:.4g}")
             columns.append(reference_cuts[label][1])
     _write_csv(out / "wave_cuts.csv", header, columns)
-    if hull is not None and "froude" in ref and dim == 3:
-        prof = hull_profile(xs, ys, mean, _ship_offsets(cfg, hull, ref, z_still)[0], float(ref["x_fp"]),
+    if ship:
+        prof = hull_profile(xs, ys, mean, offsets, float(ref["x_fp"]),
                             float(ref["length"]), float(ref["U"]), distance=dx)
         _write_csv(out / "hull_profile.csv", ["x_over_L", "eta_g_over_U2"], prof.T)
         plot_wave_cuts([(f"one spacing ({dx:.3g} m) outside the waterline", prof[:, 0], prof[:, 1], None)],
