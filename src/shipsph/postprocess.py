@@ -187,11 +187,13 @@ def _write_csv(path: Path, header: list[str], columns) -> None:
     write_text_atomic(path, "\n".join(lines) + "\n")
 
 
-def post(run_dir, window_start: float | None = None, cuts_y=(), slab_x: float | None = None) -> dict:
+def post(run_dir, window_start: float | None = None, cuts_y=(), slab_x: float | None = None,
+         window_end: float | None = None) -> dict:
     """Recompute the wave field and figures of a finished (or running) run.
 
     window_start: average eta over the snapshots with t >= this [s] (default: the last 40 %
-    of the run); cuts_y: y [m] of the longitudinal cuts (default: the track and two more);
+    of the run); window_end: and t <= this (default: the last snapshot; two runs compared over
+    the same window); cuts_y: y [m] of the longitudinal cuts (default: the track and two more);
     slab_x: x [m] of the transverse cut (default: the middle of the fluid region)."""
     run_dir = Path(run_dir)
     if not (run_dir / "case.toml").is_file():
@@ -204,6 +206,8 @@ def post(run_dir, window_start: float | None = None, cuts_y=(), slab_x: float | 
     ref = dict(sim.reference)  # the rebuilt case's, completed by what the run wrote
     ref.update(json.loads(ref_path.read_text()) if ref_path.is_file() else {})
     files = snapshots(run_dir)
+    if window_end is not None:
+        files = [(p, t) for p, t in files if t <= float(window_end) + 1e-12] or files[:1]
     t_last = files[-1][1]
     t0 = 0.6 * t_last if window_start is None else float(window_start)
     chosen = [(p, t) for p, t in files if t >= t0 - 1e-12] or files[-1:]
@@ -305,7 +309,7 @@ def post(run_dir, window_start: float | None = None, cuts_y=(), slab_x: float | 
                                 "volume_in": "m^3", "volume_out": "m^3", "eta_max": "m", "eta_mean": "m",
                                 "eta_inflow": "m", "eta_patch": "m", "front_x": "m"})
     if "c_total" in table and c_w is not None:  # a ship: its pressure drag against Michell
-        sel = table["time"] >= chosen[0][1] - 1e-12
+        sel = (table["time"] >= chosen[0][1] - 1e-12) & (table["time"] <= chosen[-1][1] + 1e-12)
         summary["resistance"] = {"froude": ref.get("froude"), "window": summary["window"],
                                  "c_pressure_mean": float(np.mean(table["c_total"][sel])),
                                  "c_w_michell": c_w, **_cuts_resistance(xs, cuts_y, cuts, ref, hull)}

@@ -43,6 +43,8 @@ def _parser() -> argparse.ArgumentParser:
     post.add_argument("run_dir", help="the run's output folder (holds case.toml and the snapshots)")
     post.add_argument("--window", type=float, default=None, metavar="T0",
                       help="average the wave field over the snapshots with t >= T0 [s] (default: the last 40 %%)")
+    post.add_argument("--window-end", type=float, default=None, metavar="T1",
+                      help="and t <= T1 [s] (default: the last snapshot)")
     post.add_argument("--cut-y", type=float, action="append", default=[], metavar="Y",
                       help="y [m] of a longitudinal wave cut (repeatable; 3D)")
     post.add_argument("--slab-x", type=float, default=None, metavar="X", help="x [m] of the transverse cut (3D)")
@@ -113,7 +115,8 @@ def _warm_up_compilation(comm) -> None:
 def _post(args) -> int:
     from shipsph.postprocess import post
 
-    summary = post(Path(args.run_dir), window_start=args.window, cuts_y=args.cut_y, slab_x=args.slab_x)
+    summary = post(Path(args.run_dir), window_start=args.window, cuts_y=args.cut_y, slab_x=args.slab_x,
+                   window_end=args.window_end)
     print(json.dumps(summary, indent=1, default=float))
     print(f"figures and waves.npz in {Path(args.run_dir) / 'post'}", file=sys.stderr)
     return 0
