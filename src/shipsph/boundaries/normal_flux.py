@@ -190,19 +190,25 @@ def add_wall_terms(data, p, cells, prm, walls, table: GammaTable, opts: WallOpti
     )
 
 
+@device
+def _gamma_within(dim, xi, yi, zi, k, wpos, wn, area, corners, size, quad, r2max, mass, inv_ds, omega):
+    """Element k's part of gamma at a point (zero beyond the support)."""
+    rx, ry, rz = wpos[0, k] - xi, wpos[1, k] - yi, wpos[2, k] - zi
+    r2 = rx * rx + ry * ry + rz * rz
+    if r2 >= r2max:
+        return 0.0
+    dn = rx * wn[0, k] + ry * wn[1, k] + rz * wn[2, k]
+    return _gamma_element(dim, xi, yi, zi, k, wpos, wn, area, corners, size, quad, dn, math.sqrt(r2), mass, inv_ds,
+                          omega)
+
+
 @serial
 def _gamma_points(pts, wpos, wn, area, corners, size, quad, dim, r2max, mass, inv_ds, omega, out):
     for i in range(pts.shape[1]):
         xi, yi, zi = pts[0, i], pts[1, i], pts[2, i]
         g = 0.0
         for k in range(area.size):
-            rx, ry, rz = wpos[0, k] - xi, wpos[1, k] - yi, wpos[2, k] - zi
-            r2 = rx * rx + ry * ry + rz * rz
-            if r2 >= r2max:
-                continue
-            dn = rx * wn[0, k] + ry * wn[1, k] + rz * wn[2, k]
-            g += _gamma_element(dim, xi, yi, zi, k, wpos, wn, area, corners, size, quad, dn,
-                                math.sqrt(r2), mass, inv_ds, omega)
+            g += _gamma_within(dim, xi, yi, zi, k, wpos, wn, area, corners, size, quad, r2max, mass, inv_ds, omega)
         out[i] = 1.0 + g
 
 
@@ -218,13 +224,8 @@ def _gamma_points_cells(pts, pcell, shape, wstart, wpos, wn, area, corners, size
             for jy in range(y0, y1):
                 row = nx * (jy + ny * jz)
                 for k in range(wstart[row + x0], wstart[row + x1 + 1]):
-                    rx, ry, rz = wpos[0, k] - xi, wpos[1, k] - yi, wpos[2, k] - zi
-                    r2 = rx * rx + ry * ry + rz * rz
-                    if r2 >= r2max:
-                        continue
-                    dn = rx * wn[0, k] + ry * wn[1, k] + rz * wn[2, k]
-                    g += _gamma_element(dim, xi, yi, zi, k, wpos, wn, area, corners, size, quad, dn,
-                                        math.sqrt(r2), mass, inv_ds, omega)
+                    g += _gamma_within(dim, xi, yi, zi, k, wpos, wn, area, corners, size, quad, r2max, mass, inv_ds,
+                                       omega)
         out[q] = 1.0 + g
 
 
