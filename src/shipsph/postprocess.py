@@ -113,6 +113,12 @@ def _patch_measures(xs, ys, mean, ref: dict, window: tuple[float, float], dim: i
     return out, line
 
 
+def is_ship(sim) -> bool:
+    """A 3D case with a hull and a Froude number: post adds thin-ship theory, the cuts' C_w and the
+    hull profile, and ``shipsph run`` ends with the report."""
+    return getattr(sim, "hull", None) is not None and "froude" in sim.reference and sim.model.scheme.dim == 3
+
+
 def _ship_offsets(cfg, hull, ref: dict, z_still: float):
     """The hull's offsets in the run's frame (waterline at z = 0) and, for the Wigley, (L, B, T)
     for thin-ship theory's closed form (None for a mesh, whose offsets are sampled)."""
@@ -265,7 +271,7 @@ def post(run_dir, window_start: float | None = None, cuts_y=(), slab_x: float | 
             xl = np.array([xp, xs[-1]])
             lines = [("Kelvin wedge 19.47 deg", xl, (xl - xp) * wedge), ("fitted cusp line", *cusp_line)]
     c_w = None
-    ship = theory is None and hull is not None and "froude" in ref and dim == 3
+    ship = theory is None and is_ship(sim)
     if ship:  # thin-ship theory from the hull's offsets, the same ones the hull profile follows
         offsets, exact = _ship_offsets(cfg, hull, ref, z_still)
         theory, summary["thin_ship_theory"], c_w = _thin_ship_theory(offsets, exact, hull, xs, ys, mean, inside, ref,

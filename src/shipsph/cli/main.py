@@ -167,13 +167,12 @@ def _run(args) -> int:
         path = out / "final_state.png"
         plot_particles(result.view or sim.model, path, title=f"{cfg.case}, t = {sim.model.time:.3f} s")
         print(f"figure: {path}", file=sys.stderr)
-    if _is_ship(sim) and not args.no_report:
-        _report(out, comm.size)
+    if not args.no_report:
+        from shipsph.postprocess import is_ship
+
+        if is_ship(sim):
+            _report(out, comm.size)
     return 0
-
-
-def _is_ship(sim) -> bool:
-    return getattr(sim, "hull", None) is not None and "froude" in sim.reference and sim.model.scheme.dim == 3
 
 
 def _report(out: Path, ranks: int) -> None:
