@@ -190,7 +190,7 @@ def test_an_stl_hull_gives_its_2dt_sections(tmp_path):
     assert sim.model.inside_walls() == 0
 
 
-@pytest.mark.parametrize("name", ["flare2dt_h60.toml", "wavemaker_h30.toml"])
+@pytest.mark.parametrize("name", ["flare2dt_h60.toml", "wavemaker_h30.toml", "flare3d_reduced.toml"])
 def test_the_example_presets_load_and_check(name, tmp_path):
     from pathlib import Path
 

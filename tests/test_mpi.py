@@ -248,3 +248,25 @@ def test_a_deforming_wall_gives_the_same_answer_on_one_two_and_three_ranks(tmp_p
     for got, attrs in others:
         assert np.array_equal(got["gid"], ref["gid"]) and np.array_equal(got["data"], ref["data"])
         assert attrs["clamp_events"] == ref_attrs["clamp_events"]
+
+
+FLARE3D = ["flare3d", "--set", "geometry.depth_over_dx=4", "--set", "geometry.length=8", "--set", "geometry.width=7",
+           "--set", "geometry.wall_height=2", "--set", "geometry.ramp_time=0.5", "--set", "run.max_steps=60",
+           "--set", "run.output_interval=0.1", "--set", "run.progress=false", "--set", "run.snapshot_every=0",
+           "--set", "run.balance_every=10", "--set", "numerics.threads=1"]
+
+
+def test_the_3d_flared_channel_gives_the_same_answer_on_one_and_three_ranks(tmp_path):
+    """The flare wall cuts the lattices and the buffers the same way on every rank (a function of
+    position): the particles after 60 steps are those of the serial run, bit for bit."""
+    env = dict(os.environ, NUMBA_NUM_THREADS="2")
+    finals = []
+    for ranks in (1, 3):
+        out = tmp_path / f"r{ranks}"
+        cmd = [MPIEXEC, "-n", str(ranks), sys.executable, "-m", "shipsph.cli.main", "run", *FLARE3D, "--out", str(out)]
+        res = subprocess.run(cmd, capture_output=True, text=True, timeout=300, env=env)
+        assert res.returncode == 0, res.stderr[-3000:]
+        finals.append(_final(out))
+    (ref, ref_attrs), (got, attrs) = finals
+    assert ref_attrs["step"] == 60 and ref_attrs["openings_created"] > 0  # the stream has started to enter
+    assert np.array_equal(got["gid"], ref["gid"]) and np.array_equal(got["data"], ref["data"])

@@ -216,9 +216,10 @@ def _breaking_measures(sim, files, ref: dict, out: Path) -> dict:
         times.append(t)
     hist = breaking_history(times, states)
     rows = [[t / tu, float(s.overturned), s.tip_x / H, s.tip_z / H, s.gap / H, s.jet_height / H,
-             s.cavity_area / H**2] for t, s in zip(times, states)]
+             s.cavity_area / H**2, s.peak_x / H, s.peak_z / H] for t, s in zip(times, states)]
     _write_csv(out / "breaking.csv", ["t_sqrt_g_over_H", "overturned", "tip_y_over_H", "tip_z_over_H", "gap_over_H",
-                                      "jet_height_over_H", "cavity_area_over_H2"], np.array(rows).T)
+                                      "jet_height_over_H", "cavity_area_over_H2", "peak_y_over_H", "peak_z_over_H"],
+               np.array(rows).T)
     picks = {0: "start"}
     if hist.overturning:
         picks[times.index(hist.overturning_time)] = "first overturning"
@@ -252,6 +253,58 @@ def _breaking_measures(sim, files, ref: dict, out: Path) -> dict:
             "closure_time_sqrt_H_over_g": hist.closure_time / tu,
             "jet_tip_where_measured_over_H": [hist.tip_x / H, hist.tip_z / H],
             "largest_gap_under_the_jet_over_H": hist.largest_gap / H,
+            "seed_plunging_jet_height_over_H": ref.get("seed_plunging_jet_height_over_H")}
+
+
+def _cut_measures(sim, files, ref: dict, out: Path) -> dict:
+    """A flare3d run's breaking in transverse cuts (``FlareCuts``) of the snapshot nearest
+    ``cut_time``: each station's state, the history along x (the steady flow's cut at x is the
+    2D+t plane at t = (x - 5H)/U), ``flare_cuts.csv`` with that 2D+t time beside each station,
+    and ``flare_cuts.png`` (seed Figs. 7 and 10: free surface in blue, the top inflow layers'
+    trackers in red and orange)."""
+    cuts, model = sim.cuts, sim.model
+    H, tu, U = float(ref["H"]), float(ref["time_unit"]), float(ref["U"])
+    path, t = min(files, key=lambda f: abs(f[1] - float(ref["cut_time"])))
+    load_snapshot(model, path, t)
+    surface, _, _ = free_surface(model)  # reorders the store: read it after
+    st = model.store
+    states = [cuts.measure(st, x) for x in cuts.stations]
+    hist = breaking_history(cuts.stations, states)
+    t2dt = cuts.time_2dt(cuts.stations) / tu
+    _write_csv(out / "flare_cuts.csv", ["x_over_H", "t_2dt_sqrt_g_over_H", "overturned", "tip_y_over_H", "tip_z_over_H",
+                                        "gap_over_H", "jet_height_over_H", "cavity_area_over_H2", "peak_y_over_H",
+                                        "peak_z_over_H"],
+               [cuts.stations / H, t2dt, [float(s.overturned) for s in states], *(
+                   [getattr(s, k) / H for s in states] for k in ("tip_x", "tip_z", "gap", "jet_height")),
+                [s.cavity_area / H**2 for s in states], [s.peak_x / H for s in states], [s.peak_z / H for s in states]])
+    n = len(cuts.stations)
+    picks = {i: "" for i in sorted({0, n // 3, (2 * n) // 3, n - 1})}
+    if hist.overturning:
+        picks[int(np.flatnonzero(cuts.stations == hist.overturning_time)[0])] = "first overturning"
+        if math.isfinite(hist.closure_time):
+            picks[int(np.flatnonzero(cuts.stations == hist.closure_time)[0])] = "closure"
+    layer = model.openings.inflow_layer(st.ids)
+    mark = np.where((layer >= 0) & (layer < int(ref.get("tracker_layers", 2))), layer + 1, 0).astype(np.int8)
+    panels = []
+    for i in sorted(picks):
+        x = float(cuts.stations[i])
+        idx = cuts.slab(st, x)
+        panels.append({"x": st["y"][idx] / H, "z": st["z"][idx] / H, "surface": surface[idx], "trackers": mark[idx],
+                       "wall": tuple(v / H for v in cuts.outline(x)),
+                       "label": f"{picks[i] + ': ' if picks[i] else ''}x = {x / H:.1f} H (2D+t t = {t2dt[i]:.2f} "
+                                f"sqrt(H/g)), t = {t / tu:.1f} sqrt(H/g)"})
+    top = cuts.channel.wall_height / H
+    plot_breaking_snapshots(panels, out / "flare_cuts.png", f"{ref.get('case', 'flare3d')}: transverse cuts "
+                            f"(H = {H:g} m, H/dx = {H / model.options.dx:.0f})", xlim=(0.0, cuts.channel.width / H),
+                            ylim=(0.0, top))
+    return {"overturning": hist.overturning, "H_m": H, "cut_time_sqrt_H_over_g": t / tu,
+            "plunging_jet_height_m": hist.plunging_jet_height,
+            "plunging_jet_height_over_H": hist.plunging_jet_height / H,
+            "overturning_station_over_H": hist.overturning_time / H,
+            "closure_station_over_H": hist.closure_time / H,
+            "closure_time_sqrt_H_over_g": float(cuts.time_2dt(hist.closure_time)) / tu,  # as 2D+t would count it
+            "stations_overturned": int(sum(s.overturned for s in states)),
+            "peak_z_max_over_H": float(np.nanmax([s.peak_z for s in states])) / H,
             "seed_plunging_jet_height_over_H": ref.get("seed_plunging_jet_height_over_H")}
 
 
@@ -342,6 +395,9 @@ def post(run_dir, window_start: float | None = None, cuts_y=(), slab_x: float | 
         X, Y = np.meshgrid(xs, ys, indexing="ij")
         pts = np.stack([X.ravel(), Y.ravel(), np.full(X.size, z_still)], axis=1)
         inside = (winding_number(pts, hull) > 0.5).reshape(X.shape)
+    elif getattr(sim, "cuts", None) is not None:  # the flare's solid under the still level
+        X, Y = np.meshgrid(xs, ys, indexing="ij")
+        inside = sim.cuts.channel.inside(X, Y, np.full(X.shape, z_still))
     for path, t in chosen:
         load_snapshot(model, path, t)
         eta = np.asarray(elevation(model, xs, ys, z_still), dtype=float).reshape(inside.shape)
@@ -449,6 +505,8 @@ def post(run_dir, window_start: float | None = None, cuts_y=(), slab_x: float | 
         summary["surface"] = surfaces(sim, files, z_still, out / "surface")
     if getattr(sim, "breaking", None) is not None:
         summary.update(_breaking_measures(sim, files, {**ref, "case": cfg.case}, out))
+    if getattr(sim, "cuts", None) is not None:
+        summary.update(_cut_measures(sim, files, {**ref, "case": cfg.case}, out))
     if "hull_wave_g_over_U2" in table:  # 2D+t: the wave on the hull at each station, as a ship's hull profile
         _write_csv(out / "hull_profile.csv", ["x_over_L", "eta_g_over_U2"],
                    [table["station_over_L"], table["hull_wave_g_over_U2"]])

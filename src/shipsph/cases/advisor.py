@@ -3,7 +3,7 @@
 The seed learns from a 2D+t run of the bow how large its plunging jet is (H_pj) and that a 3D
 run captures the breaking only with at least 20 particles across the jet, dx < H_pj / 20
 (seed eq. 12). ``breaking_advice`` does the same for a case: a quick 2D+t of its bow
-(``flare2dt`` for the flared channel at H/dx = 30, where its jet is first resolved;
+(``flare2dt`` for the flared channel, 2D+t or 3D, at H/dx = 30, where its jet is first resolved;
 ``bow2dt`` for a hull at T/dx = 12 to station 0.5 L), the jet height from
 ``diagnostics.breaking``, and the case's dx against H_pj / 20, with the particle count and the
 cost a run at that dx would take (``cases.size``: counts and step time scale as (dx/dx')^d and
@@ -27,6 +27,7 @@ from shipsph.files import write_text_atomic
 
 PARTICLES_ACROSS_THE_JET = 20  # seed eq. 12
 SHIP_CASES = ("towing", "hullstatic")
+FLARE_CASES = ("flare2dt", "flare3d")
 
 
 def cache_dir() -> Path:
@@ -37,7 +38,7 @@ def cache_dir() -> Path:
 def quick_case(cfg: Config) -> Config | None:
     """The quick 2D+t of the case's bow (None for a case without a bow)."""
     g = cfg.geometry
-    if cfg.case == "flare2dt":
+    if cfg.case in FLARE_CASES:  # the 3D channel's bow is the 2D+t flare at its depth and speed
         t = time_unit(g.depth)
         return load_config("flare2dt", [f"geometry.depth={g.depth!r}", f"geometry.froude_h={g.froude_h!r}",
                                         "geometry.depth_over_dx=30", "geometry.width=8", "geometry.sponge_length=0",
@@ -54,7 +55,7 @@ def quick_case(cfg: Config) -> Config | None:
 
 def case_dx(cfg: Config) -> float:
     g = cfg.geometry
-    return g.depth / g.depth_over_dx if cfg.case == "flare2dt" else g.draft / g.draft_over_dx
+    return g.depth / g.depth_over_dx if cfg.case in FLARE_CASES else g.draft / g.draft_over_dx
 
 
 def quick_run(q: Config) -> dict:

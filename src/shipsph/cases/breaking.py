@@ -33,12 +33,11 @@ from shipsph.cases.common import G, Fluid, model_parts, time_unit
 from shipsph.cases.hulls import HullShape, placed_hull, scaled_hull
 from shipsph.config import Config, ConfigError, RunConfig, spec
 from shipsph.diagnostics.breaking import breaking_state
-from shipsph.geometry import lattice_box
+from shipsph.geometry import flare_y, lattice_box
+from shipsph.geometry.flare import R2
 from shipsph.geometry.offsets import Offsets, hull_offsets, wigley_offsets
 from shipsph.physics import DampingZone
 from shipsph.simulation import Simulation
-
-R2 = math.sqrt(2.0) / 2.0
 
 
 @dataclass(frozen=True)
@@ -73,8 +72,7 @@ class FlareSection:
         return 5.0 * self.H * self._q(self.station(t))
 
     def y_wall(self, t: float, z):
-        s = self.station(t)
-        return 5.0 * self.H * s + np.asarray(z) * s * R2 / self._q(s)
+        return flare_y(self.station(t), z, self.H)  # the 3D wall's section (geometry.flare)
 
     def y_rate(self, t: float, z):
         """dy_w/dt at fixed z [m/s] (0 once the section stops changing)."""

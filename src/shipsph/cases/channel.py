@@ -89,10 +89,13 @@ def relaxation_length(length: float, upstream: float, unit: float, unit_name: st
     return length * unit
 
 
-def stream_model(cfg: Config, ch: Channel, body=None, forcing=()):
+def stream_model(cfg: Config, ch: Channel, body=None, forcing=(), side=None):
     """The model of a channel with its inflow/outflow buffers (``model.openings``);
     ``body``: a closed hull mesh in the fluid region (walls of body 1, the water filled around it);
-    ``forcing``: body-force fields added after the inflow relaxation zone's."""
+    ``forcing``: body-force fields added after the inflow relaxation zone's; ``side``: a wall
+    along the whole channel that replaces the side wall at y_lo and the bottom
+    (``geometry.FlareChannel``: ``outside(points)``, ``distance(points)``, ``mesh(x0, x1, max_edge)``),
+    which every lattice, the buffers' too, is cut by."""
     nc = cfg.numerics
     dim, dx = ch.dim, ch.dx
     radius = support_radius(nc, dx, dim)
@@ -106,7 +109,10 @@ def stream_model(cfg: Config, ch: Channel, body=None, forcing=()):
     y_lo, y_hi = (ch.y_lo, ch.y_hi) if dim == 3 else (0.0, 0.0)
     movable = None
     if body is None:
-        fluid, spacing = layered_lattice_box([0, y_lo, 0], [ch.length, y_hi, ch.depth], layers, dx, dim)
+        fluid, spacing = _cut(side, *layered_lattice_box([0, y_lo, 0], [ch.length, y_hi, ch.depth], layers, dx, dim))
+        if side is not None and cfg.startup.pack_iterations:  # beside the wall, a support away from the open ends
+            x = fluid[:, 0]
+            movable = (side.distance(fluid) < 2.0 * radius) & (x > radius) & (x < ch.length - radius)
     else:
         fluid, spacing = fill_layered_around([0, y_lo, 0], [ch.length, y_hi, ch.depth], layers, dx, ch.depth, (body,))
         # packing relaxes the lattice next to the hull only: at the open ends it would push
@@ -119,7 +125,10 @@ def stream_model(cfg: Config, ch: Channel, body=None, forcing=()):
     vel = np.zeros_like(fluid)
     vel[:, 0] = u0
     y_wall = -y_hi if ch.symmetry else y_lo  # the full channel; the half keeps the walls near the plane
-    mesh = channel_mesh(-lb, ch.length + lb, y_wall, y_hi, ch.wall_height, 0.5 * dx, dim)
+    if side is None:
+        mesh = channel_mesh(-lb, ch.length + lb, y_wall, y_hi, ch.wall_height, 0.5 * dx, dim)
+    else:
+        mesh = side.mesh(-lb, ch.length + lb, 0.5 * dx)
     walls = walls_from_mesh(mesh, 0.5 * dx, fluid_inside=True)
     if body is not None:
         walls = WallElements.concatenate([walls, walls_from_mesh(body, 0.5 * dx, fluid_inside=False, body=1)])
@@ -133,7 +142,7 @@ def stream_model(cfg: Config, ch: Channel, body=None, forcing=()):
     # the buffers: the fluid lattice continued through them; outflow ids first, the inflow
     # slots last (the copies that replace converted inflow particles count on from there)
     for kind, lo in ((OUTFLOW, ch.length), (INFLOW, -lb)):
-        pos, spacing = layered_lattice_box([lo, y_lo, 0], [lo + lb, y_hi, ch.depth], layers, dx, dim)
+        pos, spacing = _cut(side, *layered_lattice_box([lo, y_lo, 0], [lo + lb, y_hi, ch.depth], layers, dx, dim))
         rho = hydrostatic_density(pos[:, 2], ch.depth, G, sp.c0, sp.rho0)
         ids = st.add(pos, [u0, 0.0, 0.0], rho, rho * spacing**dim, kind=kind)
     layer = inflow_layers(pos[:, 2])
@@ -147,11 +156,20 @@ def stream_model(cfg: Config, ch: Channel, body=None, forcing=()):
     return parts.model(openings=openings, forcing=forcing)
 
 
-def stream_probes(ch: Channel, model) -> dict:
+def _cut(side, points: np.ndarray, spacing):
+    """The lattice points (and their spacings) on the water side of ``side`` (None: all)."""
+    if side is None:
+        return points, spacing
+    keep = side.outside(points)
+    return points[keep], spacing if np.isscalar(spacing) else spacing[keep]
+
+
+def stream_probes(ch: Channel, model, y_line: float | None = None) -> dict:
     """fluid volume, the cumulative buffer fluxes, the mean stream velocity and the surface
-    elevation (colour function) over one column per dx along the channel (3D: its middle)."""
+    elevation (colour function) over one column per dx along the channel (3D: along y_line,
+    by default its middle)."""
     x_cols = np.arange(0.5 * ch.dx, ch.length, ch.dx)
-    y_mid = 0.5 * (ch.y_lo + ch.y_hi) if ch.dim == 3 else 0.0
+    y_mid = (0.5 * (ch.y_lo + ch.y_hi) if y_line is None else y_line) if ch.dim == 3 else 0.0
 
     def mean_u(m):
         f = m.store.kinds == FLUID

@@ -6,10 +6,11 @@ from dataclasses import fields
 from pathlib import Path
 
 from shipsph import memory
-from shipsph.cases import breaking, channel, dambreak, hulls, tanks, towing, wavemaker
+from shipsph.cases import breaking, channel, dambreak, flare3d, hulls, tanks, towing, wavemaker
 from shipsph.config import Config, ConfigError, apply_mapping, apply_overrides, read_toml
 
-_CASES = {**tanks.CASES, **dambreak.CASES, **hulls.CASES, **channel.CASES, **towing.CASES, **wavemaker.CASES, **breaking.CASES}
+_CASES = {**tanks.CASES, **dambreak.CASES, **hulls.CASES, **channel.CASES, **towing.CASES, **wavemaker.CASES, **breaking.CASES,
+          **flare3d.CASES}
 
 
 def list_cases() -> dict[str, str]:

@@ -125,8 +125,10 @@ def _dilate(mask: np.ndarray, cells: int) -> np.ndarray:
 class BreakingState:
     """What one snapshot shows: ``overturned`` (a multivalued free surface), the jet tip's
     (x, z) [m], its ``gap`` [m] above the surface below it, the ``crest_z`` [m] over the
-    overturned columns (NaN when not overturned), the enclosed air ``cavity_area`` [m^2] and
-    the number of overturned columns."""
+    overturned columns (NaN when not overturned), the enclosed air ``cavity_area`` [m^2], the
+    number of overturned columns, and the wave's peak (``peak_x``, ``peak_z`` [m]): the highest
+    bulk-water surface away from the body, whether or not it overturns (what a coarse run that
+    does not break still shows)."""
 
     overturned: bool
     tip_x: float
@@ -135,6 +137,8 @@ class BreakingState:
     cavity_area: float
     columns: int
     crest_z: float = math.nan
+    peak_x: float = math.nan
+    peak_z: float = math.nan
 
     @property
     def jet_height(self) -> float:
@@ -213,9 +217,12 @@ def breaking_state(x, z, dx: float, *, lo, hi, solid=None, body_margin: float = 
         i0, i1 = min(overturned), max(overturned)
         crest = float(tops[max(0, i0 - (i1 - i0 + 1)): i1 + 1].max())
     cavity = cavity_area if cavity_area >= min_cavity * dx * dx else 0.0
+    wet = np.isfinite(tops)
+    peak = int(np.argmax(np.where(wet, tops, -np.inf))) if wet.any() else -1
+    peak_x, peak_z = (float(xc[peak]), float(tops[peak])) if peak >= 0 else (math.nan, math.nan)
     if columns == 0:
-        return BreakingState(False, math.nan, math.nan, math.nan, cavity, 0)
-    return BreakingState(True, float(tip_x), float(tip_z), float(gap), cavity, columns, float(crest))
+        return BreakingState(False, math.nan, math.nan, math.nan, cavity, 0, peak_x=peak_x, peak_z=peak_z)
+    return BreakingState(True, float(tip_x), float(tip_z), float(gap), cavity, columns, float(crest), peak_x, peak_z)
 
 
 @dataclass(frozen=True)

@@ -4,6 +4,7 @@ mesh checks, hull particulars, generators, placement, particle lattices and fill
 from shipsph.geometry.checks import MeshReport, check_units, inspect_mesh, require_watertight
 from shipsph.geometry.errors import GeometryError
 from shipsph.geometry.fill import fill_box_around, fill_layered_around, lattice_rows
+from shipsph.geometry.flare import FlareChannel, flare_station, flare_y
 from shipsph.geometry.hulls import flare_wall, wigley_hull, wigley_volume, wigley_wetted_surface
 from shipsph.geometry.hydrostatics import Particulars, clip_below, particulars
 from shipsph.geometry.inside import distance_to_mesh, inside_by_rays, winding_number
@@ -19,5 +20,5 @@ __all__ = [
     "check_units", "particulars", "Particulars", "clip_below", "wigley_hull", "wigley_volume",
     "wigley_wetted_surface", "flare_wall", "channel_mesh", "inside_by_rays", "winding_number",
     "distance_to_mesh", "fill_box_around", "fill_layered_around", "lattice_rows", "scale_to_length", "place_hull",
-    "require_inside_tank",
+    "require_inside_tank", "FlareChannel", "flare_station", "flare_y",
 ]

@@ -168,6 +168,26 @@ class QuadMesh(_PlanarFaces):
         c = self.corners
         return np.maximum(np.linalg.norm(c[:, 1] - c[:, 0], axis=1), np.linalg.norm(c[:, 3] - c[:, 0], axis=1))
 
+    @staticmethod
+    def from_grid(points: np.ndarray) -> "QuadMesh":
+        """The cells of a structured grid of points (n1, n2, 3) on a curved surface, each as the
+        parallelogram with the cell's centroid and its exact vector area (edges the means of
+        opposite sides: (d1 - d2)/2 x (d1 + d2)/2 = d1 x d2 / 2 for the diagonals d1, d2);
+        normal e1 x e2 along the grid's first then second index."""
+        p = np.asarray(points, dtype=float)
+        a, b, c, d = p[:-1, :-1], p[1:, :-1], p[1:, 1:], p[:-1, 1:]
+        e1 = 0.5 * ((b - a) + (c - d))
+        e2 = 0.5 * ((d - a) + (c - b))
+        o = 0.25 * (a + b + c + d) - 0.5 * (e1 + e2)
+        quad = np.stack([o, o + e1, o + e1 + e2, o + e2], axis=-2).reshape(-1, 4, 3)
+        return QuadMesh(quad.reshape(-1, 3), np.arange(quad.shape[0] * 4).reshape(-1, 4))
+
+    @staticmethod
+    def concatenate(meshes) -> "QuadMesh":
+        verts = [m.vertices for m in meshes]
+        offsets = np.cumsum([0] + [v.shape[0] for v in verts[:-1]])
+        return QuadMesh(np.concatenate(verts), np.concatenate([m.faces + o for m, o in zip(meshes, offsets)]))
+
     def refined(self, max_edge: float) -> "QuadMesh":
         """Split every parallelogram into k x k until both sides are <= max_edge."""
         c = self.corners
