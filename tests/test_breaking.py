@@ -180,7 +180,7 @@ def test_an_stl_hull_gives_its_2dt_sections(tmp_path):
     sim = build("bow2dt", keys)
     sec = sim.section
     L, U = sim.reference["length"], sim.reference["U"]
-    mesh, _, _ = scaled_hull(load_config("bow2dt", keys).geometry, 0.06)
+    mesh = scaled_hull(load_config("bow2dt", keys).geometry, 0.06).mesh
     bwl = particulars(mesh, 0.248, baseline=float(mesh.bounds[0][2])).bwl
     widest = max(sec.half_breadth(xi / U, 0.0) for xi in np.linspace(0.0, L, 201))
     assert widest == pytest.approx(0.5 * bwl, rel=0.02)

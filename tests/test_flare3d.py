@@ -151,3 +151,19 @@ def test_a_cut_time_within_the_ramp_is_refused():
 
     with pytest.raises(ConfigError, match="geometry.cut_time"):
         _build("geometry.cut_time=1.5")
+
+
+def test_a_layered_flared_channel_cuts_both_lattices_by_the_wall():
+    from shipsph.particles import FLUID, OUTFLOW
+
+    sim = _build("geometry.layered=true", "geometry.depth_over_dx=6", "geometry.interface_depth=0.5")
+    st, fc, layers = sim.model.store, sim.cuts.channel, sim.model.layers
+    assert layers is not None and layers.commensurate(fc.width)
+    assert np.all(fc.distance(st.positions.T) > 0.0)
+    fluid = st.kinds == FLUID
+    spacing = (st["m"] / st["rho"]) ** (1.0 / 3.0)
+    z = st["z"]
+    assert np.allclose(spacing[fluid & (z > layers.z_interface)], layers.dx, rtol=1e-9)
+    assert np.allclose(spacing[fluid & (z < layers.z_interface)], layers.dx_coarse, rtol=1e-9)
+    assert np.count_nonzero(st.kinds == OUTFLOW) > 0
+    assert "coarse_above" in sim.probes  # the layers' mixing columns

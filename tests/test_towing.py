@@ -83,8 +83,8 @@ def test_towed_wigley_starts_smoothly_without_leaks(tmp_path):
 
 
 def test_an_stl_hull_runs_end_to_end_with_its_report(tmp_path):
-    """DTMB 5415 (the shared closed STL, scaled to the 5.72 m model) at Fr = 0.28, a few steps at
-    T/dx = 2: `shipsph run` writes the whole report, with the hull named, its offsets sampled from
+    """DTMB 5415 (the shared closed STL, scaled to the 5.72 m model, T = 6.15 m / 24.824 above the
+    file's baseline z = 0, not the sonar dome's tip) at Fr = 0.28, a few steps at T/dx = 2: `shipsph run` writes the whole report, with the hull named, its offsets sampled from
     the mesh for thin-ship theory, and every number finite."""
     import json
     import math
@@ -96,7 +96,8 @@ def test_an_stl_hull_runs_end_to_end_with_its_report(tmp_path):
     if not stl.is_file():
         pytest.skip(f"{stl} not found")
     args = ["run", "towing", "--out", str(tmp_path / "dtmb")]
-    for item in [f"geometry.hull={stl}", "geometry.length=5.72", "geometry.draft=0.248", "geometry.froude=0.28",
+    for item in [f"geometry.hull={stl}", "geometry.length=5.72", "geometry.draft=0.2477", "geometry.baseline=origin",
+                 "geometry.froude=0.28",
                  "geometry.draft_over_dx=2", "geometry.depth=0.25", "geometry.half_width=0.3", "geometry.downstream=0.5",
                  "run.t_end=0.05", "run.output_interval=0.025", "run.progress=false", "startup.pack_iterations=0"]:
         args += ["--set", item]
@@ -107,7 +108,12 @@ def test_an_stl_hull_runs_end_to_end_with_its_report(tmp_path):
         assert (post / name).is_file(), name
     summary = json.loads((post / "summary.json").read_text())
     res = summary["resistance"]
-    assert 1.0e-3 < res["c_w_michell"] < 1.6e-3  # Michell for the 5415 at Fr = 0.28 (1.29e-3 in deep water)
+    # Michell for the 5415 at Fr = 0.28 at the depth 0.25 L: 2.71e-3 (deep water 2.69e-3; `shipsph theory
+    # michell --baseline origin`); 1.29e-3 before its draft was measured from the baseline, not the dome
+    assert 2.4e-3 < res["c_w_michell"] < 3.0e-3
     assert math.isfinite(res["c_pressure_mean"]) and res["c_w_cuts"] >= 0.0
     assert summary["hull_profile"]["points"] > 20
-    assert "dtmb5415_fullscale_navaltoolbox.stl at Fr = 0.28" in (post / "report.md").read_text()
+    report = (post / "report.md").read_text()
+    assert "dtmb5415_fullscale_navaltoolbox.stl at Fr = 0.28" in report
+    # the file's bow is at +x (x from the aft perpendicular): found and turned to face the stream
+    assert "bow at +x" in report and "turned 180 degrees about z" in report and "above the origin" in report

@@ -72,7 +72,8 @@ def write_report(run_dir, summary: dict, threads: int, ranks: int = 1) -> Path:
         "",
         "| | |",
         "|---|---|",
-        f"| hull | {hull}, L = {length:.4g} m, draft T = {g.draft:.4g} m |",
+        f"| hull | {hull}, L = {length:.4g} m, draft T = {g.draft:.4g} m above the {g.baseline} |",
+        *(f"| hull mesh | {note} |" for note in ref.get("hull_notes", [])),
         f"| speed | Fr = {g.froude}, U = {speed:.4g} m/s; tank depth {float(ref['z_still']):.4g} m |",
         f"| resolution | T/dx = {g.draft_over_dx}, dx = {dx:.4g} m (L/dx = {length / dx:.0f})"
         f"{', layered (geometry.layered)' if g.layered else ''} |",

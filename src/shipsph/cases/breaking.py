@@ -272,13 +272,14 @@ def bow_contour(section: HullSection, depth: float, width: float, wall_top: floa
 def build_bow2dt(cfg: Config) -> Simulation:
     g = cfg.geometry
     dx = g.draft / g.draft_over_dx
-    mesh, name, L = scaled_hull(g, dx)
+    scaled = scaled_hull(g, dx)
+    L, name = scaled.length, scaled.name
     U = g.froude * math.sqrt(G * L)
     if g.hull == "wigley":
         offsets = wigley_offsets(L, g.beam, g.draft, nx=401, nz=81)
         freeboard = g.freeboard
     else:
-        hull = placed_hull(mesh, name, g.draft, 0.0, 0.0, [-L, -L, -2 * g.draft], [L, L, 2 * g.draft], dx)
+        hull = placed_hull(scaled, g.draft, 0.0, 0.0, [-L, -L, -2 * g.draft], [L, L, 2 * g.draft], dx)
         offsets = hull_offsets(hull, nx=401, nz=81)
         freeboard = float(hull.bounds[1][2])
     D, width = g.depth * L, g.width * L

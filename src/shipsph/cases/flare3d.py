@@ -27,7 +27,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from shipsph.cases.channel import Channel, stream_model, stream_probes
-from shipsph.cases.common import G, time_unit, whole
+from shipsph.cases.common import G, case_layers, lattice_unit, time_unit, whole
 from shipsph.config import Config, ConfigError, NumericsConfig, RunConfig, StartupConfig, spec
 from shipsph.diagnostics.breaking import breaking_state
 from shipsph.geometry import FlareChannel
@@ -47,6 +47,8 @@ class Flare3dGeometry:
     ramp_time: float = spec(2.0, "the stream ramped from rest over this time", "sqrt(H/g)", ge=0.0)
     cut_time: float = spec(14.0, "the time of the transverse cuts post measures (the seed: 14, the start-up over)", "sqrt(H/g)", gt=0.0)
     tracker_layers: int = spec(2, "the top inflow layers whose particles are Lagrangian trackers (seed Fig. 10)", ge=0)
+    layered: bool = spec(False, "multi-resolution at constant h (METHOD 6): particles 1.5x coarser below geometry.interface_depth; the lengths are rounded to whole 3 dx")
+    interface_depth: float = spec(0.5, "depth of the fine/coarse interface below the inflow level (lowered to a multiple of 3 dx above the bottom; the jet and its splash-up stay above it)", "H", gt=0.0)
 
 
 @dataclass(frozen=True)
@@ -85,9 +87,11 @@ def build_flare3d(cfg: Config) -> Simulation:
     if g.ramp_time >= g.cut_time:
         raise ConfigError(f"geometry.cut_time = {g.cut_time} sqrt(H/g) must come after the ramp "
                           f"(geometry.ramp_time = {g.ramp_time}).")
-    fc = FlareChannel(H, whole(g.width * H, dx), g.wall_height * H)
-    ch = Channel(3, dx, H, whole(g.length * H, dx), 0.0, fc.width, fc.wall_height, False, U,
-                 g.ramp_time * time_unit(H), outflow="free")
+    layers = case_layers(cfg, dx, H, 0.0, H, "H")
+    unit = lattice_unit(dx, layers)
+    fc = FlareChannel(H, whole(g.width * H, unit), g.wall_height * H)
+    ch = Channel(3, dx, H, whole(g.length * H, unit), 0.0, fc.width, fc.wall_height, False, U,
+                 g.ramp_time * time_unit(H), outflow="free", layers=layers)
     model = stream_model(cfg, ch, side=fc)
     x_end = min(ch.length, FLARE_END * H + 2.0 * H)
     cuts = FlareCuts(fc, np.arange(FLARE_START * H + H, x_end - H + 1e-9 * H, 0.5 * H), dx, U)

@@ -9,8 +9,10 @@ vertical force on the hull must equal rho g times the displaced volume.
 from __future__ import annotations
 
 import math
+import sys
 from dataclasses import dataclass
 from pathlib import Path
+from typing import NamedTuple
 
 import numpy as np
 
@@ -29,11 +31,14 @@ from shipsph.geometry import (
     place_hull,
     read_mesh,
     require_inside_tank,
-    require_watertight,
+    bow_direction,
+    require_hull,
     scale_to_length,
     wigley_hull,
     winding_number,
 )
+from shipsph.geometry.mesh import TriangleMesh
+from shipsph.parallel import get_comm
 from shipsph.simulation import Simulation
 
 
@@ -41,11 +46,13 @@ from shipsph.simulation import Simulation
 class HullShape:
     """The hull keys every hull case shares."""
 
-    hull: str = spec("wigley", "'wigley' (generated) or the path of a closed STL/OBJ hull (x along the ship, bow at -x, z up)")
+    hull: str = spec("wigley", "'wigley' (generated) or the path of an STL/OBJ hull, closed or with the small seams of a CAD triangulation (x along the ship, z up)")
     length: float = spec(1.0, "hull length the mesh is scaled to along x (0: keep the file's size, in metres)", "m", ge=0.0)
     beam: float = spec(0.1, "Wigley beam B", "m", gt=0.0)
-    draft: float = spec(0.0625, "draft T, from the lowest point of the hull", "m", gt=0.0)
+    draft: float = spec(0.0625, "draft T above the baseline (geometry.baseline)", "m", gt=0.0)
     freeboard: float = spec(0.04, "Wigley freeboard above the waterline", "m", gt=0.0)
+    bow: str = spec("auto", "the end of the mesh that is the bow (it is turned to face the stream at -x): 'auto' (the finer end: a stern ends in a full section, a transom, a bow tapers to its stem; a fore-aft symmetric hull keeps -x), '-x' or '+x' (most CAD frames, x from the aft perpendicular)", choices=("auto", "-x", "+x"))
+    baseline: str = spec("keel", "the draft's datum: 'keel' (the lowest point of the hull) or 'origin' (z = 0 of the file, the usual CAD baseline: DTMB 5415's sonar dome hangs 3 m below it)", choices=("keel", "origin"))
 
 
 @dataclass(frozen=True)
@@ -77,30 +84,60 @@ def hull_mesh(g: HullShape, dx: float):
     return mesh, str(path)
 
 
-def scaled_hull(g: HullShape, dx: float):
-    """(mesh, name, length): the hull checked (closed, oriented) and scaled to ``g.length``
-    (or, with length 0, kept in the file's units after a units check against the draft)."""
+class ScaledHull(NamedTuple):
+    """A hull mesh ready to place: scaled, its bow at -x; ``baseline``: the z of the draft's
+    datum in its frame; ``notes``: what was found and done to the file (for the log and the
+    report)."""
+
+    mesh: TriangleMesh
+    name: str
+    length: float
+    baseline: float
+    notes: tuple[str, ...] = ()
+
+
+def scaled_hull(g: HullShape, dx: float) -> ScaledHull:
+    """The hull checked (closed, or open with gaps the winding number tolerates: a warning),
+    scaled to ``g.length`` (or, with length 0, kept in the file's units after a units check
+    against the draft) and turned so that its bow is at -x."""
     mesh, name = hull_mesh(g, dx)
+    notes = []
     try:
-        require_watertight(mesh, name)
+        _, gaps = require_hull(mesh, name)
+        if gaps is not None:
+            notes.append(gaps.note(name))
         if g.length > 0:
             mesh = scale_to_length(mesh, g.length)
         else:  # the file's own units: its height must fit the draft given in metres
             check_units(float(np.ptp(mesh.vertices[:, 2])), 2.0 * g.draft, name)
+        baseline = float(mesh.bounds[0][2]) if g.baseline == "keel" else 0.0
+        if g.hull != "wigley":
+            if g.bow == "auto":
+                sign, why = bow_direction(mesh, name)
+                notes.append(f"{name}: {why} (geometry.bow = 'auto')")
+            else:
+                sign = 1 if g.bow == "+x" else -1
+            if sign > 0:  # half a turn about z keeps the mesh's orientation and its centre plane
+                mesh = mesh.rotated("z", 180.0)
+                notes.append(f"{name}: turned 180 degrees about z, the bow to -x (the stream comes from -x)")
     except GeometryError as exc:
         raise ConfigError(f"geometry.hull: {exc}") from None
-    return mesh, name, float(np.ptp(mesh.vertices[:, 0]))
+    for note in notes:
+        if get_comm().rank == 0:
+            print(f"shipsph: {'warning: ' if 'open edge' in note else ''}{note}", file=sys.stderr)
+    return ScaledHull(mesh, name, float(np.ptp(mesh.vertices[:, 0])), baseline, tuple(notes))
 
 
-def placed_hull(mesh, name: str, draft: float, waterline_z: float, x_centre: float, tank_lo, tank_hi, dx: float,
+def placed_hull(hull: ScaledHull, draft: float, waterline_z: float, x_centre: float, tank_lo, tank_hi, dx: float,
                 submerged: bool = False):
-    """The hull at its draft, centred on x_centre, checked to lie in the tank with dx to spare."""
+    """The hull at its draft above its baseline, centred on x_centre, checked to lie in the tank with dx to spare."""
     try:
-        hull = place_hull(mesh, draft, waterline_z=waterline_z, x_centre=x_centre, name=name, submerged=submerged)
-        require_inside_tank(hull, tank_lo, tank_hi, name, clearance=dx)
+        placed = place_hull(hull.mesh, draft, waterline_z=waterline_z, x_centre=x_centre, baseline=hull.baseline,
+                            name=hull.name, submerged=submerged)
+        require_inside_tank(placed, tank_lo, tank_hi, hull.name, clearance=dx)
     except GeometryError as exc:
         raise ConfigError(f"geometry.hull: {exc}") from None
-    return hull
+    return placed
 
 
 def hull_probes(hull, buoyancy: float) -> tuple[dict, object]:
@@ -140,11 +177,12 @@ def build_hullstatic(cfg: Config) -> Simulation:
     T = g.draft
     dx = T / g.draft_over_dx
     H = g.depth * T
-    mesh, name, L = scaled_hull(g, dx)
+    scaled = scaled_hull(g, dx)
+    L = scaled.length
     # whole numbers of particle spacings, so that the lattice meets every tank wall at dx/2
     Lt = dx * round(g.tank_length * L / dx)
     hw = dx * round(g.tank_half_width * L / dx)
-    hull = placed_hull(mesh, name, T, H, 0.5 * Lt, [0.0, -hw, 0.0], [Lt, hw, np.inf], dx, submerged=g.submerged)
+    hull = placed_hull(scaled, T, H, 0.5 * Lt, [0.0, -hw, 0.0], [Lt, hw, np.inf], dx, submerged=g.submerged)
     wall_h = max(float(hull.bounds[1][2]), H + 4 * dx)  # the tank walls rise above the water
     lo_y = 0.0 if g.symmetry else -hw
     pos = fill_box_around([0.0, lo_y, 0.0], [Lt, hw, wall_h], dx, H, (hull,))
@@ -167,7 +205,7 @@ def build_hullstatic(cfg: Config) -> Simulation:
         "surface_z": lambda m: column_top(m.store, 0.02 * Lt, 0.1 * Lt, dx),
     })
     sim = Simulation(model, cfg, probes)
-    sim.hull, sim.buoyancy, sim.displaced_volume = hull, buoyancy, volume * share
+    sim.hull, sim.buoyancy, sim.displaced_volume, sim.hull_notes = hull, buoyancy, volume * share, scaled.notes
     return sim
 
 

@@ -42,14 +42,15 @@ def build_towing(cfg: Config) -> Simulation:
     g = cfg.geometry
     T = g.draft
     dx = T / g.draft_over_dx
-    mesh, name, L = scaled_hull(g, dx)
+    scaled = scaled_hull(g, dx)
+    L = scaled.length
     U = g.froude * math.sqrt(G * L)
     H = whole(g.depth * L, dx)
     x_centre = whole(g.upstream * L, dx) + 0.5 * L
     layers = case_layers(cfg, dx, H, 0.0, T, "T")
     length = whole((g.upstream + 1.0 + g.downstream) * L, lattice_unit(dx, layers))
     half = whole(g.half_width * L, lattice_unit(dx, layers))
-    hull = placed_hull(mesh, name, T, H, x_centre, [0.0, -half, 0.0], [length, half, np.inf], dx)
+    hull = placed_hull(scaled, T, H, x_centre, [0.0, -half, 0.0], [length, half, np.inf], dx)
     wall_height = max(float(hull.bounds[1][2]), H + 0.25 * L)
     ch = Channel(3, dx, H, length, 0.0, half, wall_height, True, U, g.ramp_time * L / U,
                  relaxation=relaxation_length(g.inflow_relaxation, g.upstream, L, "L", "bow"), layers=layers)
@@ -63,9 +64,9 @@ def build_towing(cfg: Config) -> Simulation:
     x_fp = float(hull.bounds[0][0])
     reference = {"z_still": H, "U": U, "x_fp": x_fp, "length": L, "wetted_surface_half": wetted,
                  "displaced_volume_half": 0.5 * p.volume, "cuts_y": [0.12 * L, 0.18 * L, 0.24 * L],
-                 "transverse_wavelength": 2 * math.pi * U**2 / G, "froude": g.froude}
+                 "transverse_wavelength": 2 * math.pi * U**2 / G, "froude": g.froude, "hull_notes": list(scaled.notes)}
     sim = Simulation(model, cfg, probes, reference=reference)
-    sim.hull = hull
+    sim.hull, sim.hull_notes = hull, scaled.notes
     return sim
 
 

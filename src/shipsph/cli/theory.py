@@ -23,7 +23,9 @@ def add_parser(sub) -> None:
                     help="hull length L [m] (a file is scaled to it; 0 keeps the file's size; default 1)")
     mi.add_argument("--beam", type=float, default=None, help="Wigley beam B [m] (default L/10)")
     mi.add_argument("--draft", type=float, default=None,
-                    help="draft T [m] from the lowest point (default L/16 for the Wigley; required for a file)")
+                    help="draft T [m] above the baseline (default L/16 for the Wigley; required for a file)")
+    mi.add_argument("--baseline", choices=("keel", "origin"), default="keel",
+                    help="the draft's datum for a file: its lowest point (keel) or z = 0 of the file (origin)")
     mi.add_argument("--depth", type=float, default=math.inf, help="water depth [m] (default: deep water)")
     mi.add_argument("--json", action="store_true", help="print a JSON list of {froude, c_w}")
 
@@ -65,12 +67,13 @@ def _hull(args):
         return (wigley_offsets(length, beam, draft), length, wigley_wetted_surface(length, beam, draft),
                 (length, beam, draft))
     if args.draft is None or args.draft <= 0:
-        raise ConfigError(f"--hull {args.hull}: give the draft with --draft (metres, from the lowest point).")
+        raise ConfigError(f"--hull {args.hull}: give the draft with --draft (metres, above --baseline).")
     from shipsph.cases.hulls import HullShape, scaled_hull
 
-    mesh, name, length = scaled_hull(HullShape(hull=args.hull, length=args.length, draft=args.draft), 1.0)
+    scaled = scaled_hull(HullShape(hull=args.hull, length=args.length, draft=args.draft, baseline=args.baseline), 1.0)
+    length = scaled.length
     try:
-        hull = place_hull(mesh, args.draft, waterline_z=0.0, x_centre=0.0, name=name)
+        hull = place_hull(scaled.mesh, args.draft, waterline_z=0.0, x_centre=0.0, baseline=scaled.baseline, name=scaled.name)
     except GeometryError as exc:
         raise ConfigError(f"--hull {args.hull}: {exc}") from None
     wetted = particulars(hull, args.draft, baseline=-args.draft).wetted_surface

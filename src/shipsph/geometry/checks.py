@@ -11,6 +11,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from shipsph.geometry.errors import GeometryError
+from shipsph.geometry.inside import winding_number
 from shipsph.geometry.mesh import TriangleMesh
 
 
@@ -96,3 +97,56 @@ def check_units(extent_m: float, expected_m: float, name: str) -> None:
     if not 0.05 < ratio < 20.0:
         raise GeometryError(f"{name}: its length {extent_m:g} m does not fit the expected {expected_m:g} m "
                             f"(ratio {ratio:.3g}); check the units and the scale.")
+
+
+#: a mesh with open edges is a hull only while its gaps are seams, not holes: the net vector
+#: area of its facets (zero for a closed surface; minus the holes' area otherwise) at most this
+#: fraction of its area (the KCS: 3.7e-5; one facet in 600 missing from a Wigley: 1.6e-3), and
+#: the winding number still telling inside from outside on a probe grid over its box (at most
+#: AMBIGUOUS_LIMIT of it with 0.25 < w < 0.75)
+OPEN_AREA_LIMIT = 1e-4
+AMBIGUOUS_LIMIT = 0.005
+
+
+@dataclass(frozen=True)
+class GapReport:
+    """What an open hull mesh's gaps do to the generalised winding number on a probe grid over
+    its box: the probes, how many are ambiguous, and the largest |w - round(w)|."""
+
+    open_edges: int
+    open_area: float  # |sum of the facets' vector areas| over their area
+    probes: int
+    ambiguous: int
+    max_deviation: float
+
+    def note(self, name: str) -> str:
+        return (f"{name}: {self.open_edges} open edge(s) (unwelded seams or T-junctions between patches, net open "
+                f"area {self.open_area:.1e} of the surface) left as they are; inside and outside come from the "
+                f"generalised winding number, which the gaps move by at most {self.max_deviation:.3f} on a "
+                f"{self.probes}-point probe grid ({self.ambiguous} ambiguous)")
+
+
+def require_hull(mesh: TriangleMesh, name: str, probes_per_axis: int = 16) -> tuple[MeshReport, GapReport | None]:
+    """The checks a hull must pass before particles are placed around it. A closed mesh passes
+    as ``require_watertight``; a mesh whose only fault is open edges (a real CAD triangulation:
+    patches meshed independently) passes too when the generalised winding number still
+    classifies a probe grid over its box (at most AMBIGUOUS_LIMIT ambiguous), with a GapReport
+    to warn with; anything else is refused."""
+    rep = inspect_mesh(mesh)
+    others = [p for p in rep.problems() if "open edge" not in p]
+    if others or not rep.open_edges:
+        return require_watertight(mesh, name), None
+    axes = [np.linspace(a, b, probes_per_axis + 2)[1:-1] for a, b in zip(rep.bbox_lo, rep.bbox_hi)]
+    pts = np.stack([g.ravel() for g in np.meshgrid(*axes, indexing="ij")], axis=1)
+    w = winding_number(pts, mesh)
+    open_area = float(np.linalg.norm(mesh.total_flux_vector())) / rep.area
+    gaps = GapReport(rep.open_edges, open_area, len(pts), int(np.sum((w > 0.25) & (w < 0.75))),
+                     float(np.max(np.abs(w - np.round(w)))))
+    if gaps.ambiguous > AMBIGUOUS_LIMIT * len(pts) or open_area > OPEN_AREA_LIMIT or rep.signed_volume <= 0:
+        raise GeometryError(f"{name}: {rep.open_edges} open edge(s), and the holes are too large to tell inside "
+                            f"from outside (net open area {open_area:.1e} of the surface, at most {OPEN_AREA_LIMIT:g} "
+                            f"admitted; {gaps.ambiguous} of {len(pts)} probe points with a winding number between "
+                            f"0.25 and 0.75; signed volume {rep.signed_volume:.4g}). Close the holes (weld the "
+                            "seams, fill the gaps) before using it as a hull.")
+    return rep, gaps
+

@@ -6,7 +6,8 @@ from __future__ import annotations
 import numpy as np
 
 from shipsph.geometry.errors import GeometryError
-from shipsph.geometry.inside import distance_to_mesh, inside_by_rays
+from shipsph.geometry.checks import inspect_mesh
+from shipsph.geometry.inside import distance_to_mesh, inside_by_rays, inside_with_gaps
 from shipsph.geometry.lattice import lattice_box
 from shipsph.geometry.mesh import TriangleMesh
 
@@ -25,7 +26,8 @@ def lattice_rows(lo, dx: float, points: np.ndarray):
 def fill_box_around(lo, hi, dx: float, z_fs: float, solids: tuple[TriangleMesh, ...] = (),
                     clearance: float = 0.0) -> np.ndarray:
     """Lattice points (n, 3) of spacing dx in [lo, hi] below z_fs (the first layer dx/2 from
-    each face of the box), outside every closed ``solid`` and at least ``clearance`` dx
+    each face of the box), outside every ``solid`` (closed, or with the small gaps
+    ``checks.require_hull`` admits: then by the winding number) and at least ``clearance`` dx
     from its surface.
 
     Each point stands for a cube dx^3 of water, and on a surface at any angle to the lattice
@@ -43,7 +45,10 @@ def fill_box_around(lo, hi, dx: float, z_fs: float, solids: tuple[TriangleMesh, 
     keep = np.ones(len(pts), dtype=bool)
     for mesh in solids:
         ys, zs, row = lattice_rows(lo, dx, pts)
-        keep &= ~inside_by_rays(pts, mesh, ys, zs, row)
+        if inspect_mesh(mesh).closed:
+            keep &= ~inside_by_rays(pts, mesh, ys, zs, row)
+        else:  # a CAD triangulation with small gaps (checks.require_hull): a ray may slip through a seam
+            keep &= ~inside_with_gaps(pts, mesh, ys, zs, row)
         if clearance > 0:
             # a relative tolerance: the lattice meets flat faces aligned with it at exactly
             # dx/2, and round-off must not remove that first layer

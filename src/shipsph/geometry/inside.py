@@ -103,6 +103,24 @@ def inside_by_rays(points: np.ndarray, mesh: TriangleMesh, ys: np.ndarray, zs: n
     return inside
 
 
+def inside_with_gaps(points: np.ndarray, mesh: TriangleMesh, ys: np.ndarray, zs: np.ndarray, row: np.ndarray,
+                     rel_shift: float = 1e-4) -> np.ndarray:
+    """``inside_by_rays`` for a mesh with small gaps (a CAD triangulation's unwelded seams): a
+    ray that slips through a seam flips the parity of its row beyond it, so each row is cast
+    five times, along its line and ``rel_shift`` x the mesh's extent to either side in y and
+    z, and every point the casts disagree on (a slipped ray, or a point that close to the
+    surface) is decided by the generalised winding number. Gaps wider than the shift can
+    fool all five; ``checks.require_hull`` refuses meshes whose gaps are that large."""
+    eps = rel_shift * float(np.ptp(mesh.vertices, axis=0).max())
+    votes = [inside_by_rays(points, mesh, ys + dy, zs + dz, row)
+             for dy, dz in ((0.0, 0.0), (eps, 0.0), (-eps, 0.0), (0.0, eps), (0.0, -eps))]
+    inside = votes[0].copy()
+    unsure = np.flatnonzero(np.any([v != inside for v in votes[1:]], axis=0))
+    if unsure.size:
+        inside[unsure] = winding_number(points[unsure], mesh) > 0.5
+    return inside
+
+
 @parallel
 def _winding(p, tri, out):
     for i in prange(p.shape[0]):

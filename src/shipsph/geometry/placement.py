@@ -12,6 +12,7 @@ import numpy as np
 
 from shipsph.geometry.errors import GeometryError
 from shipsph.geometry.mesh import TriangleMesh
+from shipsph.geometry.offsets import hull_offsets
 
 
 def scale_to_length(mesh: TriangleMesh, length: float, current_length: float | None = None) -> TriangleMesh:
@@ -53,3 +54,38 @@ def require_inside_tank(mesh: TriangleMesh, lo, hi, name: str = "hull", clearanc
                             "move/scale the hull.")
 
 
+#: stations, as fractions of the hull's length in from either end, where the two ends' widest
+#: half-breadths are compared; the bow is the finer end at all of them
+BOW_STATIONS = (0.02, 0.05, 0.1)
+
+
+def bow_direction(mesh: TriangleMesh, name: str = "hull") -> tuple[int, str]:
+    """Which end of ``mesh`` is the bow: -1 (at -x, shipsph's convention) or +1, and why. A
+    stern ends in a full section (a transom, the counter over the propeller) and a bow tapers to
+    its stem, flare and bulb included: the bow is the end whose sections' widest half-breadth
+    (over the hull's whole height) is smaller at every station of BOW_STATIONS. The waterline
+    alone does not tell: a bulb is wide there and a stern's skeg narrow (the KCS at 285 mm).
+    Measured: DTMB 5415 (bow at +x in its file) 0.24-0.70 of the stern's, the KCS (bow at -x)
+    0.22-0.76. A fore-aft symmetric hull (the Wigley: within 20 % everywhere) keeps -x; one
+    that says neither raises, naming the key that decides."""
+    top = float(mesh.bounds[1][2])
+    off = hull_offsets(mesh.translated([0.0, 0.0, -top - 1e-9 * max(abs(top), 1.0)]), nx=801, nz=41)
+    b = off.f.max(axis=1)
+    x0, x1 = off.x[0], off.x[-1]
+    lo_end = np.interp([x0 + f * (x1 - x0) for f in BOW_STATIONS], off.x, b)
+    hi_end = np.interp([x1 - f * (x1 - x0) for f in BOW_STATIONS], off.x, b)
+    if not (lo_end.max() > 0 and hi_end.max() > 0):
+        raise GeometryError(f"{name}: no sections near its ends; cannot tell the bow from the stern (set geometry.bow).")
+    ratio = (hi_end + 1e-12 * b.max()) / (lo_end + 1e-12 * b.max())
+    where = ", ".join(f"{f:.0%}" for f in BOW_STATIONS)
+    if np.all((ratio > 0.8) & (ratio < 1.25)):
+        return -1, f"fore-aft symmetric (widest half-breadths within 20 % at {where} from either end): bow at -x"
+    if np.all(ratio < 1.0):
+        return 1, (f"the +x end is the finer ({', '.join(f'{r:.2f}' for r in ratio)} of the -x end's widest "
+                   f"half-breadth at {where} in from each end): bow at +x")
+    if np.all(ratio > 1.0):
+        return -1, (f"the -x end is the finer ({', '.join(f'{1 / r:.2f}' for r in ratio)} of the +x end's widest "
+                    f"half-breadth at {where} in from each end): bow at -x")
+    raise GeometryError(f"{name}: its ends do not tell the bow from the stern (widest half-breadths +x/-x "
+                        f"{', '.join(f'{r:.2f}' for r in ratio)} at {where} in from each end); set geometry.bow "
+                        "= '-x' or '+x'.")
