@@ -296,7 +296,7 @@ def _cut_measures(sim, files, ref: dict, out: Path) -> dict:
     top = cuts.channel.wall_height / H
     plot_breaking_snapshots(panels, out / "flare_cuts.png", f"{ref.get('case', 'flare3d')}: transverse cuts "
                             f"(H = {H:g} m, H/dx = {H / model.options.dx:.0f})", xlim=(0.0, cuts.channel.width / H),
-                            ylim=(0.0, top))
+                            ylim=(0.0, top), spacing=model.options.dx / H)
     return {"overturning": hist.overturning, "H_m": H, "cut_time_sqrt_H_over_g": t / tu,
             "plunging_jet_height_m": hist.plunging_jet_height,
             "plunging_jet_height_over_H": hist.plunging_jet_height / H,

@@ -92,8 +92,8 @@ def check_units(extent_m: float, expected_m: float, name: str) -> None:
     for factor, unit in ((1000.0, "mm"), (100.0, "cm"), (0.001, "km")):
         if 0.3 * factor < ratio < 3.0 * factor:
             raise GeometryError(f"{name}: its length {extent_m:g} is {ratio:.0f}x the expected {expected_m:g} m; "
-                                f"the file looks like it is in {unit}. Scale it (hull.scale) or give the length "
-                                "to scale to (hull.length).")
+                                f"the file looks like it is in {unit}. Give the length to scale it to "
+                                "(geometry.length, in metres).")
     if not 0.05 < ratio < 20.0:
         raise GeometryError(f"{name}: its length {extent_m:g} m does not fit the expected {expected_m:g} m "
                             f"(ratio {ratio:.3g}); check the units and the scale.")

@@ -119,18 +119,24 @@ def plot_transverse_cut(y, z, value, path, label: str, title: str = "") -> None:
     _save(fig, path)
 
 
-def plot_breaking_snapshots(panels, path, title: str = "", xlim=None, ylim=None) -> None:
+def plot_breaking_snapshots(panels, path, title: str = "", xlim=None, ylim=None, spacing=None) -> None:
     """2D+t snapshots (seed Fig. 6): ``panels`` is a list of dicts with x, z (particles), surface
     (bool: free-surface particles), trackers (int: 0 none, 1 the top layer, 2 the next),
-    wall (xs, zs) of the body's section, and a label."""
-    fig, axes = plt.subplots(len(panels), 1, figsize=(10, 2.4 * len(panels)), squeeze=False)
+    wall (xs, zs) of the body's section, and a label; ``spacing``: the particle spacing in the
+    plot's units, which sizes the dots (with xlim given)."""
+    # each panel as tall as its equal-aspect axes need (a 3D cut is far taller than a 2D+t plane)
+    aspect = (ylim[1] - ylim[0]) / (xlim[1] - xlim[0]) if xlim and ylim and None not in (*xlim, *ylim) else 0.17
+    fig, axes = plt.subplots(len(panels), 1, figsize=(10, max(1.6, 9.0 * aspect + 0.9) * len(panels)), squeeze=False)
+    dot = 0.4  # marker area [pt^2]; with a spacing, a dot of 40 % of it (120 dpi, 10 in over xlim)
+    if spacing is not None and xlim and None not in xlim:
+        dot = max(0.4, (0.4 * spacing / (xlim[1] - xlim[0]) * 10.0 * 72.0) ** 2)
     for ax, p in zip(axes[:, 0], panels):
-        ax.scatter(p["x"], p["z"], s=0.4, c="0.75", linewidths=0)
+        ax.scatter(p["x"], p["z"], s=dot, c="0.75", linewidths=0)
         s = p["surface"]
-        ax.scatter(p["x"][s], p["z"][s], s=0.8, c="tab:blue", linewidths=0)
+        ax.scatter(p["x"][s], p["z"][s], s=2 * dot, c="tab:blue", linewidths=0)
         for layer, colour in ((1, "tab:red"), (2, "tab:orange")):
             t = p["trackers"] == layer
-            ax.scatter(p["x"][t], p["z"][t], s=0.8, c=colour, linewidths=0)
+            ax.scatter(p["x"][t], p["z"][t], s=2 * dot, c=colour, linewidths=0)
         ax.plot(*p["wall"], "k-", lw=1.5)
         ax.set_aspect("equal")
         if xlim is not None:
@@ -141,4 +147,5 @@ def plot_breaking_snapshots(panels, path, title: str = "", xlim=None, ylim=None)
         ax.set_title(p["label"], fontsize=9)
     axes[-1, 0].set_xlabel("y / H")
     fig.suptitle(title)
+    fig.tight_layout()
     _save(fig, path)
