@@ -79,11 +79,11 @@ def test_the_history_measures_the_jet_before_closure():
 
 
 def _run(out, *args):
+    """``shipsph run``, which ends a breaking case with ``post`` and its report.md."""
     res = subprocess.run([sys.executable, "-m", "shipsph.cli.main", "run", *args, "--out", str(out)],
                          capture_output=True, text=True)
     assert res.returncode == 0, res.stderr[-3000:]
-    res = subprocess.run([sys.executable, "-m", "shipsph.cli.main", "post", str(out)], capture_output=True, text=True)
-    assert res.returncode == 0, res.stderr[-3000:]
+    assert "report:" in res.stderr and (out / "post" / "report.md").is_file()
     return json.loads((out / "post" / "summary.json").read_text())
 
 
@@ -98,6 +98,8 @@ def test_the_flared_channel_overturns_when_its_jet_is_resolved(tmp_path):
     assert s["largest_gap_under_the_jet_over_H"] > 0.1  # three spacings of air under the jet
     assert 4.0 < s["jet_tip_where_measured_over_H"][0] < 7.0  # beyond the flare's foot, towards the open water
     assert (tmp_path / "fl" / "post" / "breaking.png").is_file() and (tmp_path / "fl" / "post" / "breaking.csv").is_file()
+    report = (tmp_path / "fl" / "post" / "report.md").read_text()
+    assert "overturns at t = " in report and "particles across the jet" in report and "`breaking.png`" in report
 
 
 @pytest.mark.slow

@@ -113,8 +113,8 @@ def test_every_lattice_lies_on_the_water_side_and_fills_the_channel():
 
 
 def test_a_short_run_measures_the_transverse_cuts(tmp_path):
-    """30 steps and ``post``: the cuts' table and figure, the breaking keys in summary.json,
-    no particle through the flare."""
+    """30 steps, which end with ``post`` and the breaking report: the cuts' table and figure,
+    the breaking keys in summary.json, no particle through the flare."""
     out = tmp_path / "f3"
     cmd = [sys.executable, "-m", "shipsph.cli.main", "run", "flare3d", "--set", "geometry.depth_over_dx=4",
            "--set", "geometry.length=8", "--set", "geometry.width=7", "--set", "geometry.wall_height=2",
@@ -125,9 +125,9 @@ def test_a_short_run_measures_the_transverse_cuts(tmp_path):
     rows = list(csv.DictReader((out / "diagnostics.csv").open()))
     assert all(int(float(r["inside_walls"])) == 0 for r in rows)
     assert float(rows[-1]["stations_overturned"]) == 0.0
-    res = subprocess.run([sys.executable, "-m", "shipsph.cli.main", "post", str(out)], capture_output=True, text=True)
-    assert res.returncode == 0, res.stderr[-3000:]
-    s = json.loads((out / "post" / "summary.json").read_text())
+    s = json.loads((out / "post" / "summary.json").read_text())  # the run ends with post and report.md
+    report = (out / "post" / "report.md").read_text()
+    assert "no overturning" in report and "H/dx = 4" in report and "`flare_cuts.png`" in report
     assert s["overturning"] is False and s["stations_overturned"] == 0
     assert 0.9 < s["peak_z_max_over_H"] < 1.3  # the still level, barely disturbed after 30 steps
     cuts = list(csv.DictReader((out / "post" / "flare_cuts.csv").open()))

@@ -151,7 +151,7 @@ def test_the_piston_contour_has_no_bottom_behind_the_piston():
 
 FLARE = ["flare2dt", "--set", "geometry.depth_over_dx=10", "--set", "geometry.width=12", "--set", "geometry.sponge_length=1",
          "--set", "run.t_end=0.4", "--set", "run.output_interval=0.05", "--set", "run.progress=false",
-         "--set", "numerics.threads=1"]
+         "--set", "numerics.threads=1", "--no-report"]
 
 
 def _run_cli(*args):

@@ -229,7 +229,7 @@ def test_layered_channel_same_answer_on_one_two_three_ranks_and_after_a_restart(
 
 FLARE = ["flare2dt", "--set", "geometry.depth_over_dx=10", "--set", "geometry.width=12", "--set", "geometry.sponge_length=1",
          "--set", "run.t_end=0.4", "--set", "run.output_interval=0.05", "--set", "run.progress=false",
-         "--set", "run.snapshot_every=0", "--set", "run.balance_every=10", "--set", "numerics.threads=1"]
+         "--set", "run.snapshot_every=0", "--set", "run.balance_every=10", "--set", "numerics.threads=1", "--no-report"]
 
 
 def test_a_deforming_wall_gives_the_same_answer_on_one_two_and_three_ranks(tmp_path):
@@ -253,7 +253,7 @@ def test_a_deforming_wall_gives_the_same_answer_on_one_two_and_three_ranks(tmp_p
 FLARE3D = ["flare3d", "--set", "geometry.depth_over_dx=4", "--set", "geometry.length=8", "--set", "geometry.width=7",
            "--set", "geometry.wall_height=2", "--set", "geometry.ramp_time=0.5", "--set", "run.max_steps=60",
            "--set", "run.output_interval=0.1", "--set", "run.progress=false", "--set", "run.snapshot_every=0",
-           "--set", "run.balance_every=10", "--set", "numerics.threads=1"]
+           "--set", "run.balance_every=10", "--set", "numerics.threads=1", "--no-report"]
 
 
 def test_the_3d_flared_channel_gives_the_same_answer_on_one_and_three_ranks(tmp_path):

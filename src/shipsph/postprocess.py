@@ -133,6 +133,11 @@ def is_ship(sim) -> bool:
     return getattr(sim, "hull", None) is not None and "froude" in sim.reference and sim.model.scheme.dim == 3
 
 
+def is_breaking(sim) -> bool:
+    """A breaking case: a 2D+t plane (``sim.breaking``) or the 3D flare's cuts (``sim.cuts``)."""
+    return getattr(sim, "breaking", None) is not None or getattr(sim, "cuts", None) is not None
+
+
 def _ship_offsets(cfg, hull, ref: dict, z_still: float):
     """The hull's offsets in the run's frame (waterline at z = 0) and, for the Wigley, (L, B, T)
     for thin-ship theory's closed form (None for a mesh, whose offsets are sampled)."""

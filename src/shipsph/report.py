@@ -117,3 +117,86 @@ def write_report(run_dir, summary: dict, threads: int, ranks: int = 1) -> Path:
     path = post_dir / "report.md"
     write_text_atomic(path, "\n".join(lines) + "\n")
     return path
+
+
+BREAKING_FILES = (
+    ("breaking.png", "2D+t snapshots (seed Fig. 6): free surface blue, the top layers' trackers red and orange"),
+    ("breaking.csv", "the breaking state at every snapshot: overturned, jet tip, gap, jet height, cavity, wave peak"),
+    ("flare_cuts.png", "transverse cuts along the flare (seed Figs. 7, 10): free surface, the top inflow layers' trackers"),
+    ("flare_cuts.csv", "the breaking state of every cut, with the 2D+t time (x - 5H)/U of its station"),
+    ("hull_profile.csv", "2D+t: the wave on the hull at each station"),
+    ("elevation.png", "top view of the mean elevation (3D; seed Fig. 9)"),
+    ("transverse_cut.png", "a slab of particles at x = const coloured by |vorticity| (3D)"),
+    ("time_series.png", "the diagnostics against time"),
+    ("summary.json", "every number of this report"),
+)
+
+
+def write_breaking_report(run_dir, summary: dict, threads: int, ranks: int = 1) -> Path:
+    """RUN_DIR/post/report.md of a breaking case (flare2dt, bow2dt, flare3d): the case, its
+    resolution and cost, whether and where the bow wave overturned, the plunging jet against the
+    seed's 0.5 H and against the resolution rule dx < H_pj/20 (seed eq. 12), the checks."""
+    run_dir = Path(run_dir)
+    cfg = load_config(str(run_dir / "case.toml"))
+    status = json.loads((run_dir / "status.json").read_text())
+    ref = json.loads((run_dir / "reference.json").read_text())
+    table = read_table(run_dir / "diagnostics.csv")
+    H, dx, tu = float(ref["H"]), float(ref["dx"]), float(ref["time_unit"])
+    t = float(status["time"])
+    three_d = "cut_time_sqrt_H_over_g" in summary
+    hpj = summary.get("plunging_jet_height_m")
+    hpj = None if hpj is None or not np.isfinite(hpj) else float(hpj)
+    closure = summary.get("closure_time_sqrt_H_over_g")
+    over = bool(summary.get("overturning"))
+    if not over:
+        verdict = ("no overturning: the bow wave steepens and runs up the body without a plunging jet"
+                   + (f" in any cut along the flare at t = {summary['cut_time_sqrt_H_over_g']:.1f} sqrt(H/g)" if three_d
+                      else ""))
+    elif three_d:
+        verdict = (f"overturns from x = {summary['overturning_station_over_H']:.1f} H on "
+                   f"({summary['stations_overturned']} cuts overturned)")
+    else:
+        verdict = f"overturns at t = {summary['overturning_time_sqrt_H_over_g']:.2f} sqrt(H/g)"
+    vol = table.get("fluid_volume")
+    lines = [
+        f"# {cfg.case}: breaking report",
+        "",
+        "| | |",
+        "|---|---|",
+        f"| case | {cfg.case}, H = {H:.4g} m (the reference length), Fr_H = {ref.get('froude_h', '-')} |",
+        f"| resolution | H/dx = {H / dx:.0f}, dx = {dx:.4g} m |",
+        f"| particles | {int(table['n_particles'][0]) if 'n_particles' in table else '-'} at the start, "
+        f"{status.get('n_particles', '-')} at the end |",
+        f"| simulated | {t:.4g} s = {t / tu:.3g} sqrt(H/g), {status['step']} steps |",
+        f"| cost | {float(status['wall_seconds']):.0f} s wall on {threads} thread(s){f' x {ranks} ranks' if ranks > 1 else ''}, "
+        f"{cpu_name()} |",
+        "",
+        "## Breaking",
+        "",
+        f"- The bow wave {verdict}.",
+        f"- Plunging-jet height H_pj: {_fmt(hpj / H if hpj else None)} H (the seed: about "
+        f"{summary.get('seed_plunging_jet_height_over_H') or 0.5} H).",
+        f"- Closure (the jet meets the water below it) at t = {_fmt(closure if closure is not None and np.isfinite(closure) else None)} "
+        "sqrt(H/g)" + (" as the 2D+t counts it, (x - 5H)/U" if three_d else "") + ".",
+        f"- The wave's highest crest: {_fmt(summary.get('peak_z_max_over_H'))} H." if three_d else
+        "- Snapshots: `breaking.png` at the start, the first overturning, the measured jet, closure and the end.",
+        (f"- Resolution rule (seed eq. 12, dx < H_pj/20): {hpj / dx:.1f} particles across the jet"
+         f"{'' if hpj / dx >= 20 else ' (too few: the jet is under-resolved)'}." if hpj else
+         "- Resolution rule (seed eq. 12): no jet to count particles across; `shipsph check CASE --breaking` "
+         "estimates the dx a breaking run needs."),
+        "",
+        "## Checks",
+        "",
+        f"- Particles inside walls at the end: {status.get('last_row', {}).get('inside_walls', '-')}; clamp events "
+        f"(particles put back out of a wall) {status.get('last_row', {}).get('clamp_events', '-')}.",
+    ]
+    if vol is not None and vol.size and "volume_in" in table:
+        budget = vol[0] + table["volume_in"][-1] - table["volume_out"][-1]
+        lines.append(f"- Fluid volume {vol[-1]:.4g} m^3 against {budget:.4g} m^3 from the start and the buffers' "
+                     f"fluxes ({100 * (vol[-1] / budget - 1):+.2f} %).")
+    lines += ["", "## Files in this folder", ""]
+    post_dir = run_dir / "post"
+    lines += [f"- `{name}`: {what}" for name, what in BREAKING_FILES if (post_dir / name).is_file()]
+    path = post_dir / "report.md"
+    write_text_atomic(path, "\n".join(lines) + "\n")
+    return path

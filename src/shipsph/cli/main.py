@@ -36,7 +36,7 @@ def _parser() -> argparse.ArgumentParser:
                      help="continue from the newest valid checkpoint in OUT/checkpoints (auto) or from PATH")
     run.add_argument("--figure", action="store_true", help="save a picture of the final state")
     run.add_argument("--no-report", action="store_true",
-                     help="ships: skip the wave report (post/ and post/report.md) written after the run")
+                     help="ships and breaking cases: skip the report (post/ and post/report.md) written after the run")
     run.add_argument("--force", action="store_true",
                      help="build the case even if its estimated memory exceeds what this machine has free")
     post = sub.add_parser("post", help="recompute wave fields, cuts and figures from a run's saved output")
@@ -174,19 +174,27 @@ def _run(args) -> int:
         plot_particles(result.view or sim.model, path, title=f"{cfg.case}, t = {sim.model.time:.3f} s")
         print(f"figure: {path}", file=sys.stderr)
     if not args.no_report:
-        from shipsph.postprocess import is_ship
+        from shipsph.postprocess import is_breaking, is_ship
 
-        if is_ship(sim):
-            _report(out, comm.size)
+        if is_ship(sim) or is_breaking(sim):
+            _report(out, comm.size, ship=is_ship(sim))
     return 0
 
 
-def _report(out: Path, ranks: int) -> None:
-    """A ship run ends with its wave report: what ``shipsph post`` makes, and report.md."""
+def _report(out: Path, ranks: int, ship: bool = True) -> None:
+    """A ship run ends with its wave report, a breaking case with its breaking report: what
+    ``shipsph post`` makes, and report.md."""
     from shipsph.backend import get_threads
     from shipsph.postprocess import post
-    from shipsph.report import write_report
+    from shipsph.report import write_breaking_report, write_report
 
+    if not ship:
+        print("post-processing: the breaking measures, figures ...", file=sys.stderr)
+        summary = post(out)
+        path = write_breaking_report(out, summary, threads=get_threads(), ranks=ranks)
+        print(f"report: {path} (overturning {summary.get('overturning')}, H_pj / H "
+              f"{summary.get('plunging_jet_height_over_H', float('nan')):.3g})", file=sys.stderr)
+        return
     print("post-processing: wave field, cuts, hull profile, resistance ...", file=sys.stderr)
     summary = post(out)
     path = write_report(out, summary, threads=get_threads(), ranks=ranks)
