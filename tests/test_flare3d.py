@@ -127,7 +127,7 @@ def test_a_short_run_measures_the_transverse_cuts(tmp_path):
     assert float(rows[-1]["stations_overturned"]) == 0.0
     s = json.loads((out / "post" / "summary.json").read_text())  # the run ends with post and report.md
     report = (out / "post" / "report.md").read_text()
-    assert "no overturning" in report and "H/dx = 4" in report and "`flare_cuts.png`" in report
+    assert "does not overturn" in report and "H/dx = 4" in report and "`flare_cuts.png`" in report
     assert s["overturning"] is False and s["stations_overturned"] == 0
     assert 0.9 < s["peak_z_max_over_H"] < 1.3  # the still level, barely disturbed after 30 steps
     cuts = list(csv.DictReader((out / "post" / "flare_cuts.csv").open()))

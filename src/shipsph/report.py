@@ -149,7 +149,7 @@ def write_breaking_report(run_dir, summary: dict, threads: int, ranks: int = 1) 
     closure = summary.get("closure_time_sqrt_H_over_g")
     over = bool(summary.get("overturning"))
     if not over:
-        verdict = ("no overturning: the bow wave steepens and runs up the body without a plunging jet"
+        verdict = ("does not overturn: it steepens and runs up the body without a plunging jet"
                    + (f" in any cut along the flare at t = {summary['cut_time_sqrt_H_over_g']:.1f} sqrt(H/g)" if three_d
                       else ""))
     elif three_d:
