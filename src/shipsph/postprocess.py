@@ -298,7 +298,7 @@ def _cut_measures(sim, files, ref: dict, out: Path) -> dict:
                        "wall": tuple(v / H for v in cuts.outline(x)),
                        "label": f"{picks[i] + ': ' if picks[i] else ''}x = {x / H:.1f} H (2D+t t = {t2dt[i]:.2f} "
                                 f"sqrt(H/g)), t = {t / tu:.1f} sqrt(H/g)"})
-    top = cuts.channel.wall_height / H
+    top = min(cuts.channel.wall_height / H, 1.15 * max(float(p["z"].max(initial=0.0)) for p in panels) + 0.3)
     plot_breaking_snapshots(panels, out / "flare_cuts.png", f"{ref.get('case', 'flare3d')}: transverse cuts "
                             f"(H = {H:g} m, H/dx = {H / model.options.dx:.0f})", xlim=(0.0, cuts.channel.width / H),
                             ylim=(0.0, top), spacing=model.options.dx / H)

@@ -95,7 +95,8 @@ def stream_model(cfg: Config, ch: Channel, body=None, forcing=(), side=None):
     ``forcing``: body-force fields added after the inflow relaxation zone's; ``side``: a wall
     along the whole channel that replaces the side wall at y_lo and the bottom
     (``geometry.FlareChannel``: ``outside(points)``, ``distance(points)``, ``mesh(x0, x1, max_edge)``),
-    which every lattice, the buffers' too, is cut by."""
+    which every lattice, the buffers' too, is cut by; with a side, ``ch.wall_height`` is the
+    domain's top only (the side's mesh has its own height)."""
     nc = cfg.numerics
     dim, dx = ch.dim, ch.dx
     radius = support_radius(nc, dx, dim)

@@ -36,13 +36,16 @@ from shipsph.particles import FLUID
 from shipsph.simulation import Simulation
 
 
+AIR_ABOVE = 2.0  # [H]
+
+
 @dataclass(frozen=True)
 class Flare3dGeometry:
     depth: float = spec(1.0, "inflow depth H", "m", gt=0.0)
     froude_h: float = spec(2.0, "Fr_H = U / sqrt(g H) (the seed: 2)", gt=0.0)
     length: float = spec(30.0, "fluid region from the inflow to the free outflow (the flare spans 5-25 H; a shorter channel cuts it)", "H", gt=FLARE_START + 2.0)
     width: float = spec(10.0, "distance of the far wall from the channel's straight upstream wall", "H", gt=6.0)
-    wall_height: float = spec(3.0, "height of the flare and the far wall", "H", gt=1.5)
+    wall_height: float = spec(5.0, "height of the flare and the far wall (the seed's ruled wall: 5 H at x = 5 H); the domain reaches 2 H above it", "H", gt=1.5)
     depth_over_dx: int = spec(25, "resolution H/dx (seed Table 1: R1-R4 = 25, 30, 50, 60; breaking needs dx < H_pj/20)", ge=4)
     ramp_time: float = spec(2.0, "the stream ramped from rest over this time", "sqrt(H/g)", ge=0.0)
     cut_time: float = spec(14.0, "the time of the transverse cuts post measures (the seed: 14, the start-up over)", "sqrt(H/g)", gt=0.0)
@@ -90,7 +93,10 @@ def build_flare3d(cfg: Config) -> Simulation:
     layers = case_layers(cfg, dx, H, 0.0, H, "H")
     unit = lattice_unit(dx, layers)
     fc = FlareChannel(H, whole(g.width * H, unit), g.wall_height * H)
-    ch = Channel(3, dx, H, whole(g.length * H, unit), 0.0, fc.width, fc.wall_height, False, U,
+    # the domain reaches AIR_ABOVE over the walls: a sheet thrown off the flare's top edge, or
+    # a splash the free outflow carries on at its frozen velocity, stays in it (the reduced run
+    # with walls of 3 H lost a buffer particle through the top at t = 12.7 sqrt(H/g))
+    ch = Channel(3, dx, H, whole(g.length * H, unit), 0.0, fc.width, fc.wall_height + AIR_ABOVE * H, False, U,
                  g.ramp_time * time_unit(H), outflow="free", layers=layers)
     model = stream_model(cfg, ch, side=fc)
     x_end = min(ch.length, FLARE_END * H + 2.0 * H)
