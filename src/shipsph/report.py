@@ -179,7 +179,8 @@ def write_breaking_report(run_dir, summary: dict, threads: int, ranks: int = 1) 
         f"- Closure (the jet meets the water below it) at t = {_fmt(closure if closure is not None and np.isfinite(closure) else None)} "
         "sqrt(H/g)" + (" as the 2D+t counts it, (x - 5H)/U" if three_d else "") + ".",
         f"- The wave's highest crest: {_fmt(summary.get('peak_z_max_over_H'))} H." if three_d else
-        "- Snapshots: `breaking.png` at the start, the first overturning, the measured jet, closure and the end.",
+        "- Snapshots: `breaking.png` at the start, " + ("the first overturning, the measured jet, closure and "
+                                                        if over else "") + "the end.",
         (f"- Resolution rule (seed eq. 12, dx < H_pj/20): {hpj / dx:.1f} particles across the jet"
          f"{'' if hpj / dx >= 20 else ' (too few: the jet is under-resolved)'}." if hpj else
          "- Resolution rule (seed eq. 12): no jet to count particles across; `shipsph check CASE --breaking` "
