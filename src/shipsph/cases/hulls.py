@@ -84,6 +84,9 @@ def hull_mesh(g: HullShape, dx: float):
     return mesh, str(path)
 
 
+_SAID: set[str] = set()  # the hull notes printed by this process
+
+
 class ScaledHull(NamedTuple):
     """A hull mesh ready to place: scaled, its bow at -x; ``baseline``: the z of the draft's
     datum in its frame; ``notes``: what was found and done to the file (for the log and the
@@ -123,7 +126,8 @@ def scaled_hull(g: HullShape, dx: float) -> ScaledHull:
     except GeometryError as exc:
         raise ConfigError(f"geometry.hull: {exc}") from None
     for note in notes:
-        if get_comm().rank == 0:
+        if get_comm().rank == 0 and note not in _SAID:  # once per process: check and post build a case often
+            _SAID.add(note)
             print(f"shipsph: {'warning: ' if 'open edge' in note else ''}{note}", file=sys.stderr)
     return ScaledHull(mesh, name, float(np.ptp(mesh.vertices[:, 0])), baseline, tuple(notes))
 
