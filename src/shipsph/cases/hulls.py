@@ -23,6 +23,7 @@ from shipsph.config import Config, ConfigError, NumericsConfig, RunConfig, Start
 from shipsph.diagnostics import column_top
 from shipsph.geometry import (
     GeometryError,
+    bow_direction,
     box_tank_quads,
     check_units,
     distance_to_mesh,
@@ -30,9 +31,8 @@ from shipsph.geometry import (
     particulars,
     place_hull,
     read_mesh,
-    require_inside_tank,
-    bow_direction,
     require_hull,
+    require_inside_tank,
     scale_to_length,
     wigley_hull,
     winding_number,
