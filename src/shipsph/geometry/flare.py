@@ -92,6 +92,7 @@ class FlareChannel:
         V, Xb = np.meshgrid(v, xs, indexing="ij")
         fb = self.wall_y(Xb, 0.0)
         bottom = np.stack([Xb, fb + V * (W - fb), np.zeros_like(Xb)], axis=-1)  # (y, x): normal -z
-        Zf, Xf = np.meshgrid(zs, xs, indexing="ij")
+        # the far wall is vertical: its own z spacing (the flare's is sqrt(2) finer for its 45-degree end)
+        Zf, Xf = np.meshgrid(np.linspace(0.0, top, max(1, math.ceil(top / max_edge)) + 1), xs, indexing="ij")
         far = np.stack([Xf, np.full_like(Xf, W), Zf], axis=-1)  # (z, x): normal +y
         return QuadMesh.concatenate([QuadMesh.from_grid(g) for g in (flare, bottom, far)])
