@@ -43,7 +43,7 @@ def test_every_parallel_kernel_is_registered_under_a_key_its_module_recreates():
     for key, kernel in cpu._REGISTRY.items():
         assert key.startswith(kernel.__wrapped__.__module__ + ".")
     # the two compiled variants of a pass (closure constant) get distinct keys in creation order
-    assert "shipsph.physics.passes._make_gradients.<locals>.gradients#1" in keys
+    assert "shipsph.gather.double._make_gradients.<locals>.gradients#1" in keys
 
 
 def test_a_kernel_the_child_cannot_rebuild_compiles_in_process_with_a_warning(tmp_path):

@@ -1,4 +1,4 @@
-"""Mixed precision (numerics.precision = "mixed", physics.mixed) against double precision.
+"""Mixed precision (numerics.precision = "mixed", gather.mixed) against double precision.
 
 Given a jittered lattice with random density and velocity, When both passes run in double
 and in mixed precision, Then every particle total agrees to float32 round-off - also far
@@ -12,8 +12,7 @@ import pytest
 from helpers import lattice_setup
 from shipsph import cases
 from shipsph.neighbours import CellGrid, build_cell_list
-from shipsph.physics import compute_fluid_rates, compute_gradients
-from shipsph.physics.mixed import N_ROWS, pack_gradient, pack_mixed
+from shipsph.gather import N_ROWS, compute_fluid_rates, compute_gradients, pack_gradient, pack_mixed
 
 DX = 0.1
 TOLERANCE = 5e-6  # relative to the largest value of each total (measured 1e-7 to 1.4e-6; float32 eps 6e-8)

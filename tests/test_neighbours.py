@@ -80,7 +80,8 @@ def test_pruning_at_the_measured_displacement_finds_every_pair():
     """After the particles moved by up to d since the cell list was built, strips pruned at
     R + d (what the model passes each RK stage) see every pair within R: B equals the
     brute-force sum. Pruned at R alone (d = 0) pairs go missing, so the test has teeth."""
-    from shipsph.physics import SchemeParams, compute_gradients, pack_params
+    from shipsph.gather import compute_gradients
+    from shipsph.physics import SchemeParams, pack_params
 
     k = make_kernel("gaussian", 1.33 * DX, 3)
     skin = 0.2

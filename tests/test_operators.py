@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from helpers import interior_mask, lattice_setup
-from shipsph.physics import compute_fluid_rates, compute_gradients, renormalisation_matrix
+from shipsph.gather import compute_fluid_rates, compute_gradients, renormalisation_matrix
 
 DX = 0.1
 

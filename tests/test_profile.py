@@ -9,7 +9,8 @@ from shipsph.geometry import box_mesh, lattice_box
 from shipsph.geometry.profile import CentrePlaneProfile
 from shipsph.kernels import make_kernel
 from shipsph.neighbours import CellGrid, build_cell_list
-from shipsph.physics import SchemeParams, compute_fluid_rates, compute_gradients, pack_params
+from shipsph.gather import compute_fluid_rates, compute_gradients
+from shipsph.physics import SchemeParams, pack_params
 
 DX = 0.02
 

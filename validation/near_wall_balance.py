@@ -15,7 +15,8 @@ import sys
 import numpy as np
 
 from shipsph.cases import build
-from shipsph.physics import pack_params, renormalisation_matrix
+from shipsph.gather import renormalisation_matrix
+from shipsph.physics import pack_params
 
 
 def main(h_over_dx: int = 12) -> None:

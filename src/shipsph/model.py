@@ -44,17 +44,15 @@ from shipsph.neighbours import CellGrid, build_cell_list
 from shipsph.parallel import LoadBalancer, SerialComm, initial_slabs
 from shipsph.parallel.halo import DistributedParticles
 from shipsph.particles import FLUID, INFLOW, OUTFLOW, ParticleStore, owned
+from shipsph.gather import N_ROWS, compute_fluid_rates, compute_gradients, pack_gradient, pack_mixed
 from shipsph.physics import (
     SchemeParams,
-    compute_fluid_rates,
-    compute_gradients,
     finish_rates,
     pack_params,
     pressure_from_density,
     ramp,
     time_step,
 )
-from shipsph.physics.mixed import N_ROWS, pack_gradient, pack_mixed
 
 
 @dataclass(frozen=True)
@@ -78,7 +76,7 @@ class ModelOptions:
     max_retries: int = 6
     symmetry_plane: bool = False  # mirror ghosts about y = 0 (half domain, METHOD 2.7)
     block_pairs: bool = False  # drop the pairs through the hull's centre-plane profile from the sums (R3)
-    precision: str = "double"  # "mixed": the fluid passes' pair geometry in float32 (physics.mixed)
+    precision: str = "double"  # "mixed": the fluid passes' pair geometry in float32 (gather.mixed)
 
 
 @dataclass

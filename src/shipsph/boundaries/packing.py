@@ -21,7 +21,8 @@ import numpy as np
 from shipsph.boundaries.clamp import clamp_to_walls
 from shipsph.boundaries.normal_flux import GammaTable, WallOptions, add_wall_terms
 from shipsph.neighbours import build_cell_list
-from shipsph.physics import compute_fluid_rates, pack_params
+from shipsph.gather import compute_fluid_rates
+from shipsph.physics import pack_params
 
 
 FIRST_LAYER_GAMMA = 0.8  # below: the first layer beside a wall (gamma(dx/2) = 0.70 Gaussian, 0.68 Wendland)

@@ -1,5 +1,5 @@
 """What each gather pass writes for particle i from its float64 totals (METHOD.md 1.3-1.5):
-one source for the double passes (``physics.passes``) and the mixed ones (``physics.mixed``)."""
+one source for the double loops (``gather.double``) and the mixed ones (``gather.mixed``)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,5 @@
-"""Mixed-precision twins of the two gather passes (``numerics.precision = "mixed"``).
+"""The two fluid passes in mixed precision (``numerics.precision = "mixed"``): the float32
+block and its strip loops.
 
 Pair geometry, kernel values and the per-strip partial sums are float32; the state, every
 particle total and everything after the passes stay float64. On AVX2 a float32 vector holds
@@ -18,7 +19,9 @@ Density enters as rho - rho0 (its differences keep their digits), pressure and v
 they are. Partial sums run over one strip of the scan window (at most ~70 candidates) and
 are added into float64 totals.
 
-The equations are those of ``physics.passes`` (METHOD.md 1.3-1.5).
+The pair physics is ``physics.pairs`` and the per-particle totals ``physics.totals``, the
+same source as the double loops of ``gather.double`` (METHOD.md 1.3-1.5); this module is the
+float32 block and the loop.
 """
 
 from __future__ import annotations
@@ -28,6 +31,7 @@ import numpy as np
 from shipsph.backend import device, parallel, prange
 from shipsph.kernels import GAUSSIAN, WENDLAND, gaussian, wendland
 from shipsph.neighbours.window import FRAME_CELL, FRAME_OX, FRAME_OY, FRAME_OZ, cell_window, strip_range
+from shipsph.physics.pairs import gradient_terms, rate_terms
 from shipsph.physics.totals import store_fluid_rates, store_gradient
 from shipsph.physics.params import ALPHA_HC0_RHO0, DELTA_HC0, F_SCALE, INV_H2, KID, R2, RHO0
 
@@ -35,7 +39,6 @@ from shipsph.physics.params import ALPHA_HC0_RHO0, DELTA_HC0, F_SCALE, INV_H2, K
 OX, OY, OZ, IX, IY, IZ, DRHO0, VOL, U, V, W, P, GRX, GRY, GRZ = range(15)
 N_ROWS = 15
 _ZERO = np.float32(0.0)
-_TWO = np.float32(2.0)
 _ONE = np.float32(1.0)
 
 
@@ -124,16 +127,17 @@ def _make_gradients32(kid):
                         r2 = dx * dx + dy * dy + dz * dz
                         f = _kernel_f32(kid, r2, inv_h2, cf)
                         fv = f * d32[VOL, j] if (r2 < r2max and r2 > _ZERO) else _ZERO
-                        sxx += fv * dx * dx
-                        sxy += fv * dx * dy
-                        sxz += fv * dx * dz
-                        syy += fv * dy * dy
-                        syz += fv * dy * dz
-                        szz += fv * dz * dz
-                        drho = (d32[DRHO0, j] - rhoi) * fv
-                        sgx += drho * dx
-                        sgy += drho * dy
-                        sgz += drho * dz
+                        txx, txy, txz, tyy, tyz, tzz, tgx, tgy, tgz = gradient_terms(fv, dx, dy, dz,
+                                                                                     d32[DRHO0, j] - rhoi)
+                        sxx += txx
+                        sxy += txy
+                        sxz += txz
+                        syy += tyy
+                        syz += tyz
+                        szz += tzz
+                        sgx += tgx
+                        sgy += tgy
+                        sgz += tgz
                     bxx += sxx
                     bxy += sxy
                     bxz += sxz
@@ -183,20 +187,18 @@ def _make_fluid_rates32(kid):
                         f = _kernel_f32(kid, r2, inv_h2, cf)
                         fv = f * d32[VOL, j] if inside else _ZERO
                         inv_r2 = _ONE / r2 if inside else _ZERO
-                        ur = (d32[U, j] - ui) * dx + (d32[V, j] - vi) * dy + (d32[W, j] - wi) * dz
-                        sdiv += ur * fv
-                        sdd += (
-                            _TWO * (d32[DRHO0, j] - rhoi)
-                            - ((gix + d32[GRX, j]) * dx + (giy + d32[GRY, j]) * dy + (giz + d32[GRZ, j]) * dz)
-                        ) * fv
-                        ps = (d32[P, j] + pi_) * fv
-                        spx += ps * dx
-                        spy += ps * dy
-                        spz += ps * dz
-                        pv = ur * inv_r2 * fv
-                        svx += pv * dx
-                        svy += pv * dy
-                        svz += pv * dz
+                        tdiv, tdd, tpx, tpy, tpz, tvx, tvy, tvz = rate_terms(
+                            fv, inv_r2, dx, dy, dz, d32[U, j] - ui, d32[V, j] - vi, d32[W, j] - wi,
+                            d32[DRHO0, j] - rhoi, gix + d32[GRX, j], giy + d32[GRY, j], giz + d32[GRZ, j],
+                            d32[P, j] + pi_)
+                        sdiv += tdiv
+                        sdd += tdd
+                        spx += tpx
+                        spy += tpy
+                        spz += tpz
+                        svx += tvx
+                        svy += tvy
+                        svz += tvz
                     div += sdiv
                     dd += sdd
                     px += spx
@@ -218,7 +220,7 @@ _NO_MATRIX = np.zeros((6, 0))
 
 
 def compute_gradients_mixed(data, d32, cells, prm, grad, lmin, targets, bmat=None, moved=None) -> None:
-    """Pass 1 (``passes.compute_gradients``) in mixed precision for ``targets``; ``d32``
+    """Pass 1 (``gather.compute_gradients``) in mixed precision for ``targets``; ``d32``
     filled by ``pack_mixed`` for this stage."""
     frame = cells.grid.scan_frame(float(np.sqrt(prm[R2])), moved)
     _GRADIENTS32[int(prm[KID])](targets, data, d32, cells.cell, cells.start, cells.grid.shape_array, frame, prm, grad, lmin,
@@ -226,7 +228,7 @@ def compute_gradients_mixed(data, d32, cells, prm, grad, lmin, targets, bmat=Non
 
 
 def compute_fluid_rates_mixed(data, d32, cells, prm, drho, gradp, visc, targets, moved=None) -> None:
-    """Pass 2 (``passes.compute_fluid_rates``) in mixed precision; rows GRX..GRZ of ``d32``
+    """Pass 2 (``gather.compute_fluid_rates``) in mixed precision; rows GRX..GRZ of ``d32``
     hold every particle's density gradient (``pack_gradient``)."""
     frame = cells.grid.scan_frame(float(np.sqrt(prm[R2])), moved)
     _FLUID_RATES32[int(prm[KID])](targets, data, d32, cells.cell, cells.start, cells.grid.shape_array, frame, prm, drho, gradp,
