@@ -6,8 +6,9 @@ Reads RUN_DIR/post/waves.npz (the mean elevation of `shipsph post`), computes th
 far-field waves on the same grid (``thin_ship.wave_elevation``, what `post` draws beside the run)
 and measures both with the same function (``waves.wavelength``: the mean spacing of the zero
 crossings) along cuts at y = const (in L; default the centre plane and 0.05 L), from half a
-transverse wavelength behind the stern to the last grid column with water on every cut (the
-outflow buffer excluded). Issue 17's criterion: within 3 % of the theory's measured value.
+transverse wavelength behind the stern (``--after-stern``) to the last grid column with water
+(the outflow buffer excluded). The zero-crossing measure needs two crossings of each sign: about
+two wavelengths of cut. Issue 17's criterion: within 3 % of the theory's measured value.
 Prints JSON: per cut, the run's and the theory's wavelength, the waves counted, the ratio.
 """
 
@@ -30,6 +31,8 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("run_dir")
     ap.add_argument("--y", type=float, nargs="+", default=[0.0, 0.05], help="cuts at y/L")
+    ap.add_argument("--after-stern", type=float, default=0.5,
+                    help="the window starts this many transverse wavelengths behind the stern")
     ap.add_argument("--json", default=None)
     args = ap.parse_args()
     run = Path(args.run_dir)
@@ -45,7 +48,7 @@ def main() -> None:
     x_c = x_fp + 0.5 * length
     offsets = wigley_offsets(length, g.beam, g.draft).shifted(x_c)
     theory = wave_elevation(offsets, xs, ys, speed=speed, x_centre=x_c, depth=float(ref["z_still"]))
-    x_min = x_fp + length + 0.5 * lam
+    x_min = x_fp + length + args.after_stern * lam
     out = {"run": str(run), "froude": g.froude, "draft_over_dx": g.draft_over_dx, "lambda_0": lam,
            "x_window": None, "cuts": []}
     for y_over_l in args.y:
