@@ -1,4 +1,5 @@
-"""A half hull's centre-plane profile blocks the pairs through the hull (METHOD 2.4 R3)."""
+"""A half hull's centre-plane profile blocks the pairs through the hull (METHOD 2.4 R3): the
+partners behind it become ghosts with the particle's own state."""
 
 from __future__ import annotations
 
@@ -50,38 +51,109 @@ def _lattice_state(pos):
     return data, vol, cells, pack_params(scheme, gravity=np.zeros(3)), kernel.radius
 
 
-def _passes(data, vol, cells, prm, targets, profile):
+def _passes(data, vol, cells, prm, targets, profile, c02=400.0):
     m = data.shape[1]
     grad, lmin, bmat = np.zeros((3, m)), np.zeros(m), np.zeros((6, m))
     compute_gradients(data, vol, cells, prm, grad, lmin, bmat=bmat, targets=targets, profile=profile)
-    p = 400.0 * (data[6] - 1000.0)
+    p = c02 * (data[6] - 1000.0)
     drho, gp, visc = np.zeros(m), np.zeros((3, m)), np.zeros((3, m))
     compute_fluid_rates(data, vol, p, grad, cells, prm, drho, gp, visc, targets=targets, profile=profile)
     return {"B": bmat, "grad": grad, "drho": drho, "gradp": gp, "visc": visc}
 
 
-def test_blocked_pairs_are_those_through_the_profile():
-    """With a profile covering the whole plane, a particle in front of it sums exactly as if
-    nothing lay behind the plane (the particles there given zero volume); without one it
-    sees them."""
+G = np.array([0.0, 0.0, -9.81])
+
+
+def _behind_plane_fixture():
+    """A lattice through the plane y = 0 under gravity, a profile covering the whole plane,
+    and the targets in front of it (away from the lattice's own edges)."""
     pos = lattice_box([0.0, -0.2, 0.0], [0.4, 0.2, 0.4], DX, 3).T
-    data, vol, cells, prm, radius = _lattice_state(pos)
+    data, vol, cells, _, radius = _lattice_state(pos)
+    prm = pack_params(SchemeParams(make_kernel("gaussian", 1.33 * DX, 3), 1000.0, 20.0), gravity=G)
     big = CentrePlaneProfile.of_hull(box_mesh([-1.0, -DX, -1.0], [1.4, DX, 1.4]), 0.25 * DX, cells.grid.search_radius)
     inner = np.all((data[[0, 2]] > 0.1) & (data[[0, 2]] < 0.3), axis=0)
     front = np.flatnonzero((data[1] > 0) & inner)
+    return data, vol, cells, prm, radius, big, front
+
+
+def test_ghosts_carry_the_particles_own_hydrostatic_state():
+    """Both passes through the profile equal the plain loop with every particle behind the
+    plane replaced, for target i, by i's own state extrapolated hydrostatically:
+    rho_g = rho_i (1 + g.r_ji / c0^2), p_g = c0^2 (rho_g - rho0) = p_i + rho_i g.r_ji, the velocity
+    of i's own image u_g = (u_i, -v_i, w_i), and a density gradient that zeroes the pair's
+    diffusion, G_g = 2 rho_i g / c0^2 - G_i.
+    B (and lambda_min) are the whole support's: the ghosts keep their places and volumes."""
+    data, vol, cells, prm, radius, big, front = _behind_plane_fixture()
     blocked = _passes(data, vol, cells, prm, front, big)
     plain = _passes(data, vol, cells, prm, front, None)
-    ref = _passes(data, np.where(data[1] > 0, vol, 0.0), cells, prm, front, None)
+    behind = np.flatnonzero(data[1] < 0)
+    near = front[data[1, front] < 0.5 * radius][::7]
+    assert near.size >= 5
+    m = data.shape[1]
+    c02 = 400.0
+    for i in near:
+        d = data.copy()
+        r = d[0:3, behind] - d[0:3, i:i + 1]
+        d[6, behind] = d[6, i] * (1.0 + G @ r / c02)
+        d[3:6, behind] = (d[3:6, i] * [1.0, -1.0, 1.0])[:, None]  # i's image's velocity
+        tg = np.array([i], dtype=np.int64)
+        grad, lmin, bmat = np.zeros((3, m)), np.zeros(m), np.zeros((6, m))
+        compute_gradients(d, vol, cells, prm, grad, lmin, bmat=bmat, targets=tg)
+        grad = blocked["grad"].copy()  # the visible neighbours' own gradients
+        grad[:, behind] = (2.0 * d[6, i] / c02 * G - grad[:, i])[:, None]
+        p = c02 * (d[6] - 1000.0)
+        drho, gp, visc = np.zeros(m), np.zeros((3, m)), np.zeros((3, m))
+        compute_fluid_rates(d, vol, p, grad, cells, prm, drho, gp, visc, targets=tg)
+        for name, ref in (("B", bmat), ("drho", drho), ("gradp", gp), ("visc", visc)):
+            np.testing.assert_allclose(blocked[name][..., i], ref[..., i],
+                                       atol=1e-10 * np.abs(blocked[name][..., front]).max(), err_msg=name)
+        np.testing.assert_allclose(blocked["B"][:, i], plain["B"][:, i], atol=1e-12)
+    # the gradient against pass 1 of the ghost state (checked before its use above)
+    for i in near:
+        d = data.copy()
+        r = d[0:3, behind] - d[0:3, i:i + 1]
+        d[6, behind] = d[6, i] * (1.0 + G @ r / c02)
+        grad, lmin = np.zeros((3, m)), np.zeros(m)
+        compute_gradients(d, vol, cells, prm, grad, lmin, targets=np.array([i], dtype=np.int64))
+        np.testing.assert_allclose(blocked["grad"][:, i], grad[:, i], atol=1e-10 * np.abs(blocked["grad"]).max())
+
+
+def test_nothing_crosses_the_profile():
+    """The rates of every particle in front of the profile are blind to the state (velocity,
+    density, pressure, density gradient) of the particles behind it, bit for bit; without
+    the profile the same change moves the rates of those within the support of the plane."""
+    data, vol, cells, prm, radius, big, front = _behind_plane_fixture()
+    behind = data[1] < 0
+    other = data.copy()
+    rng = np.random.default_rng(7)
+    other[3:6, behind] += rng.normal(0.0, 0.5, (3, int(behind.sum())))
+    other[6, behind] += rng.normal(0.0, 5.0, int(behind.sum()))
     near = data[1, front] < radius
-    far = data[1, front] > 2.0 * radius  # drho also reads the neighbours' density gradients
-    assert near.sum() > 20 and far.sum() > 20
-    for name in ("B", "grad", "drho", "gradp", "visc"):
-        a, b, c = blocked[name][..., front], ref[name][..., front], plain[name][..., front]
-        scale = np.abs(b).max()
-        np.testing.assert_allclose(a, b, atol=1e-12 * scale, err_msg=name)
-        # away from the plane the profile changes nothing; near it the plain loop sees behind it
-        np.testing.assert_allclose(c[..., far], a[..., far], atol=1e-12 * scale, err_msg=name)
-        assert np.abs(c[..., near] - a[..., near]).max() > 1e-3 * scale, name
+    assert near.sum() > 20
+    for profile, same in ((big, True), (None, False)):
+        a = _passes(data, vol, cells, prm, front, profile)
+        b = _passes(other, vol, cells, prm, front, profile)
+        for name in ("grad", "drho", "gradp", "visc"):
+            x, y = a[name][..., front], b[name][..., front]
+            if same:
+                np.testing.assert_array_equal(x, y, err_msg=name)
+            else:
+                assert np.abs(x[..., near] - y[..., near]).max() > 1e-3 * np.abs(x).max(), name
+
+
+def test_still_water_through_the_profile_stays_balanced():
+    """Hydrostatic water through a profile: the ghosts carry what the images would (to the
+    EOS's g H / c0^2, here 4e-6), so the blocking sums equal the plain ones."""
+    data, vol, cells, _, radius, big, front = _behind_plane_fixture()
+    c0 = 1000.0
+    prm = pack_params(SchemeParams(make_kernel("gaussian", 1.33 * DX, 3), 1000.0, c0), gravity=G)
+    data[3:6] = 0.0
+    data[6] = 1000.0 * (1.0 + 9.81 * (0.4 - data[2]) / c0**2)
+    a = _passes(data, vol, cells, prm, front, big, c0**2)
+    b = _passes(data, vol, cells, prm, front, None, c0**2)
+    for name in ("grad", "gradp", "drho"):
+        np.testing.assert_allclose(a[name][..., front], b[name][..., front], atol=1e-4 * np.abs(b[name]).max(),
+                                   err_msg=name)
 
 
 def test_a_pair_crossing_beside_the_profile_is_kept():
@@ -117,3 +189,43 @@ def test_the_clamp_ignores_the_far_side_of_a_thin_half_hull():
     assert moved["plain"][1] < 0.0  # pushed through the plate and across the plane
     events, y, v = moved["profile"]
     assert events == 1 and y == pytest.approx(t + 0.25 * DX) and v == 0.0  # onto d_min from the near face
+
+
+def test_far_side_elements_bound_the_ghosts_without_a_flux():
+    """A particle beside a thin half hull keeps the far-side elements' geometry (gamma, the
+    pressure term's weights), and their flux is that of its ghosts, which move as its image
+    (u, -v, w): with the profile its wall terms are those of the plain loop with the far face
+    moving at u_i - (u_i, -v_i, w_i) = (0, 2 v_i, 0)."""
+    from shipsph.boundaries import WallOptions, add_wall_terms, walls_from_mesh
+    from shipsph.boundaries.normal_flux import GammaTable
+
+    t = 0.5 * DX
+    plate = box_mesh([0.2, -t, 0.2], [0.6, t, 0.5])
+    k = make_kernel("gaussian", 1.33 * DX, 3)
+    walls = walls_from_mesh(plate, 0.5 * DX, fluid_inside=False)
+    grid = CellGrid.covering([0.0, -0.2, 0.0], [0.8, 0.2, 0.7], k.radius * 1.2, 3, reach=2)
+    walls.sort_into(grid)
+    profile = CentrePlaneProfile.of_hull(plate, 0.25 * DX, grid.search_radius)
+    data = np.zeros((8, 1))
+    data[0:3, 0] = [0.4 + 0.1 * DX, t + 0.6 * DX, 0.35 + 0.1 * DX]
+    data[3:6, 0] = [0.05, -0.1, 0.02]
+    data[6, 0] = 1000.5
+    _, cells = build_cell_list(grid, data[0:3], np.zeros(1, dtype=np.int64))
+    prm = pack_params(SchemeParams(k, 1000.0, 20.0, gravity=(0, 0, -9.81)))
+    p = np.array([200.0])
+
+    def terms(w, pr):
+        drho, gradp, gamma = np.zeros(1), np.zeros((3, 1)), np.zeros(1)
+        add_wall_terms(data, p, cells, prm, w, GammaTable(k), WallOptions(), drho, gradp, gamma, profile=pr)
+        return drho[0], gradp[:, 0].copy(), gamma[0]
+
+    ghost = terms(walls, profile)
+    plain = terms(walls, None)
+    far = walls.pos[1] < 0
+    assert far.sum() > 10
+    walls.vel[:, far] = np.array([[0.0], [2.0 * data[4, 0]], [0.0]])
+    moving = terms(walls, None)
+    np.testing.assert_allclose(ghost[0], moving[0], rtol=1e-12)
+    np.testing.assert_allclose(ghost[1], moving[1], rtol=1e-12)
+    assert ghost[2] == moving[2] == plain[2]
+    assert abs(ghost[0] - plain[0]) > 1e-3 * abs(plain[0])  # the far face sees the image's flux

@@ -27,7 +27,7 @@ import numpy as np
 
 from shipsph.neighbours.window import cell_window, strip_range
 from shipsph.backend import device, parallel, prange, serial
-from shipsph.geometry.profile import CentrePlaneProfile, pair_blocked
+from shipsph.geometry.profile import CentrePlaneProfile, pair_block_weight
 from shipsph.kernels import Kernel, kernel_wf
 from shipsph.physics.params import C0, DIM, GX, GY, GZ, INV_H2, KC, KID, R2
 
@@ -147,10 +147,14 @@ def _wall_terms(
                     dn = rx * nkx + ry * nky + rz * nkz
                     if r2 >= r2max or dn < -vis:
                         continue
-                    if pair_blocked(xi, yi, zi, wpos[0, k], wpos[1, k], wpos[2, k], mask, pframe):
-                        continue  # a far-side element seen through a half hull (R3, geometry.profile)
                     w, f = kernel_wf(kid, r2, inv_h2, kc)
                     un = (ui - wvel[0, k]) * nkx + (vi - wvel[1, k]) * nky + (wi - wvel[2, k]) * nkz
+                    # a far-side element seen through a half hull (R3, geometry.profile): it
+                    # bounds the ghost water of the fluid passes (gather.double), which moves
+                    # with i's mirrored velocity (u_i, -v_i, w_i); its geometry stays
+                    hid = pair_block_weight(xi, yi, zi, wpos[0, k], wpos[1, k], wpos[2, k], mask, pframe)
+                    if hid > 0.0:
+                        un += hid * (-(vi + vi) * nky)
                     pk = pi_ + rhoi * c0 * un + rhoi * (
                         (gxx - wacc[0, k]) * rx + (gyy - wacc[1, k]) * ry + (gzz - wacc[2, k]) * rz)
                     sw = w * area[k]
@@ -175,7 +179,8 @@ def add_wall_terms(data, p, cells, prm, walls, table: GammaTable, opts: WallOpti
                    targets=None, profile=None):
     """Add the wall parts of continuity and grad p for ``targets`` (default: the first
     ``n``); write their gamma (ones when R1 is off). ``profile``: a CentrePlaneProfile
-    hiding the elements behind a half hull's centre plane from the particles in front.
+    whose far-side elements (behind a half hull's centre plane, seen through the hull) keep
+    their geometry but pass no normal flux: they bound the fluid passes' ghosts.
     The strips are pruned at exactly R from the particle: the elements never leave the
     cell boxes they were sorted into (``WallElements.sort_into``)."""
     n = data.shape[1] if n is None else n
@@ -188,7 +193,7 @@ def add_wall_terms(data, p, cells, prm, walls, table: GammaTable, opts: WallOpti
     _wall_terms(
         targets, data, p, cells.cell, cells.grid.shape_array, cells.grid.scan_frame(math.sqrt(prm[R2]), 0.0), prm, walls.pos, walls.normal, walls.vel,
         walls.acc, walls.area, walls.corners, walls.size, walls.quad, walls.cells.start, table.mass, table.inv_ds,
-        table.omega, bool(opts.gamma), vis, float(opts.gamma_min), drho, gradp, gamma, pr.mask, pr.frame,
+        table.omega, bool(opts.gamma), vis, float(opts.gamma_min), drho, gradp, gamma, pr.weight, pr.frame,
     )
 
 

@@ -88,7 +88,7 @@ def model_parts(cfg: Config, *, dim: int, dx: float, fluid: Fluid, tank_mesh, do
     vis = nc.visibility * dx if nc.visibility > 0 else None
     profile = None
     if hull is not None and symmetry_plane:
-        profile = CentrePlaneProfile.of_hull(hull, 0.25 * dx, grid.search_radius)
+        profile = CentrePlaneProfile.of_hull(hull, 0.25 * dx, grid.search_radius, ramp=0.5 * dx)
     spacing = dx if fluid.spacing is None else fluid.spacing
     if cfg.startup.pack_iterations and walls is not None:
         walls.sort_into(grid)

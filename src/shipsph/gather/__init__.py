@@ -1,6 +1,7 @@
 """The loops that walk neighbours on the CPU: the fluid passes over the pruned cell strips,
 in double (``gather.double``) and mixed precision (``gather.mixed``), dispatched per particle
-set by ``gather.passes``.
+set by ``gather.passes`` (``gather.blocking`` finds the particles with a pair through a half
+hull's centre-plane profile, which take the blocking variant).
 
 The physics they evaluate is written once in ``shipsph.physics`` (``physics.pairs`` for a
 pair, ``physics.totals`` for a particle's totals); ``physics`` itself holds no loop (the

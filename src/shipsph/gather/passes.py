@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from shipsph.gather.blocking import split_by_profile
 from shipsph.gather.double import FLUID_RATES, GRADIENTS
 from shipsph.gather.mixed import compute_fluid_rates_mixed, compute_gradients_mixed
 from shipsph.geometry.profile import CentrePlaneProfile
@@ -31,13 +32,14 @@ _NO_MATRIX = np.zeros((6, 0))
 _NO_PROFILE = CentrePlaneProfile.none()
 
 
-def _variants(data, targets, profile):
+def _variants(data, cells, prm, frame, targets, profile):
     """(blocking, targets, profile) for each compiled variant to run: the plain loop for
-    every target, or, with a profile, the plain loop away from it and the blocking one near it."""
+    every target, or, with a profile, the plain loop for the targets with no pair through it
+    and the blocking one for the others (``gather.blocking``)."""
     if profile is None or profile.empty:
         return [(False, targets, _NO_PROFILE)]
-    plain, near = profile.split(data, targets)
-    return [(False, plain, _NO_PROFILE), (True, near, profile)]
+    plain, blocked = split_by_profile(data, cells, prm, frame, targets, profile)
+    return [(False, plain, _NO_PROFILE), (True, blocked, profile)]
 
 
 def scan_frame(cells, prm, moved: float | None = None) -> np.ndarray:
@@ -69,12 +71,12 @@ def compute_gradients(data, vol, cells, prm, grad, lmin, n=None, bmat=None, targ
     n = data.shape[1] if n is None else n
     bmat = _NO_MATRIX if bmat is None else bmat
     frame = scan_frame(cells, prm, moved)
-    for blocking, tg, pr in _variants(data, target_indices(n, targets), profile):
+    for blocking, tg, pr in _variants(data, cells, prm, frame, target_indices(n, targets), profile):
         if mixed is not None and not blocking:
             compute_gradients_mixed(data, mixed, cells, prm, grad, lmin, tg, bmat=bmat, moved=moved)
             continue
         GRADIENTS[blocking](tg, data, vol, cells.cell, cells.start, cells.grid.shape_array, frame, prm, grad, lmin,
-                            bmat, pr.mask, pr.frame)
+                            bmat, pr.weight, pr.frame)
 
 
 def compute_fluid_rates(data, vol, p, grad, cells, prm, drho, gradp, visc, n=None, targets=None,
@@ -84,12 +86,12 @@ def compute_fluid_rates(data, vol, p, grad, cells, prm, drho, gradp, visc, n=Non
     must hold ``grad``: ``gather.pack_gradient``)."""
     n = data.shape[1] if n is None else n
     frame = scan_frame(cells, prm, moved)
-    for blocking, tg, pr in _variants(data, target_indices(n, targets), profile):
+    for blocking, tg, pr in _variants(data, cells, prm, frame, target_indices(n, targets), profile):
         if mixed is not None and not blocking:
             compute_fluid_rates_mixed(data, mixed, cells, prm, drho, gradp, visc, tg, moved=moved)
             continue
         FLUID_RATES[blocking](tg, data, vol, p, grad, cells.cell, cells.start, cells.grid.shape_array, frame, prm,
-                              drho, gradp, visc, pr.mask, pr.frame)
+                              drho, gradp, visc, pr.weight, pr.frame)
 
 
 def renormalisation_matrix(data, vol, cells, prm, n=None) -> np.ndarray:

@@ -11,13 +11,14 @@ profile, the hull's section by the plane.
 
 The profile is rasterised once (winding number of the closed hull at y = y0) on a grid of
 spacing ``dx / 4``; ``near`` is the profile dilated by the search radius, which flags the
-particles whose sums can meet a blocked pair (24 % of the fluid for a Wigley hull at
-T/dx = 4, the whole band under the keel; 2.3 % actually have one) so that only they take
-the slower blocking variant of the loops.
+particles whose sums can meet a blocked pair (a quarter of the fluid beside a Wigley at
+T/dx = 4, the whole band under the keel); ``gather.blocking`` then finds the few that have
+one, and only they take the slower blocking variant of the loops. ``weight`` ramps the
+blocking from 0 at the profile's edge to 1 half a dx inside it.
 
 The wall clamp and the penetration count always use the profile. The SUMS use it only with
-``numerics.centre_plane_blocking`` (off by default): blocking leaves the flagged particles'
-supports open along the keel's shadow, which measured worse (validation/README.md).
+``numerics.centre_plane_blocking`` (off by default; a blocked partner becomes a ghost,
+``gather.double``): at rest it is no better than keeping the pairs (docs/design-notes.md).
 """
 
 from __future__ import annotations
@@ -67,20 +68,46 @@ def _inside_on_plane(pts: np.ndarray, mesh, y0: float, zs: np.ndarray) -> np.nda
     return inside
 
 
+@device
+def pair_block_weight(xi, yi, zi, xj, yj, zj, weight, frame):
+    """How far the pair from (xi, yi, zi) to a partner behind the plane is blocked, 0 to 1:
+    ``weight`` (float (nx, nz) on ``frame``) at the point where its segment crosses the plane
+    (0 outside the profile, rising to 1 over the ramp inside its edge)."""
+    y0 = frame[PROFILE_Y0]
+    if yj >= y0 or weight.shape[0] == 0:
+        return 0.0
+    t = (yi - y0) / (yi - yj)
+    inv = 1.0 / frame[PROFILE_DR]
+    ix = int(math.floor((xi + t * (xj - xi) - frame[PROFILE_OX]) * inv))
+    iz = int(math.floor((zi + t * (zj - zi) - frame[PROFILE_OZ]) * inv))
+    if ix < 0 or iz < 0 or ix >= weight.shape[0] or iz >= weight.shape[1]:
+        return 0.0
+    return weight[ix, iz]
+
+
 @dataclass(frozen=True)
 class CentrePlaneProfile:
     """mask: uint8 (nx, nz), 1 inside the hull's section by the plane; near: the mask dilated
-    by ``radius``; frame: (origin x, origin z, spacing, y0)."""
+    by ``radius``; frame: (origin x, origin z, spacing, y0); weight: float (nx, nz), how far a
+    pair crossing there is blocked: 0 outside the mask, rising to 1 over ``ramp`` [m] inside
+    its edge, so that a partner does not switch from image to ghost as a particle moves by a
+    hair along the keel (a knife edge on the Wigley, where the water sits)."""
 
     mask: np.ndarray
     near: np.ndarray
     frame: np.ndarray
     radius: float
+    weight: np.ndarray | None = None
+
+    def __post_init__(self):
+        if self.weight is None:
+            object.__setattr__(self, "weight", self.mask.astype(np.float64))
 
     @classmethod
-    def of_hull(cls, mesh, spacing: float, radius: float, y0: float = 0.0) -> "CentrePlaneProfile":
+    def of_hull(cls, mesh, spacing: float, radius: float, y0: float = 0.0, ramp: float = 0.0) -> "CentrePlaneProfile":
         """Rasterise the closed, outward ``mesh`` at y = y0 with cell ``spacing``; ``radius``:
-        the largest pair distance the loops use (the search radius)."""
+        the largest pair distance the loops use (the search radius); ``ramp``: the depth
+        inside the profile's edge over which the blocking weight rises to 1 (0: a step)."""
         lo, hi = mesh.bounds
         pad = radius + 2.0 * spacing
         xs = np.arange(lo[0] - pad, hi[0] + pad + spacing, spacing)
@@ -88,8 +115,11 @@ class CentrePlaneProfile:
         cx, cz = np.meshgrid(xs + 0.5 * spacing, zs + 0.5 * spacing, indexing="ij")
         pts = np.stack([cx.ravel(), np.full(cx.size, y0), cz.ravel()], axis=1)
         mask = _inside_on_plane(pts, mesh, y0, zs + 0.5 * spacing).reshape(cx.shape)
+        weight = mask.astype(np.float64)
+        if ramp > 0.0:
+            weight = np.clip(_depth_inside(mask) * spacing / ramp, 0.0, 1.0)
         return cls(mask.astype(np.uint8), _dilate(mask, radius / spacing + 1.0).astype(np.uint8),
-                   np.array([xs[0], zs[0], spacing, y0], dtype=np.float64), float(radius))
+                   np.array([xs[0], zs[0], spacing, y0], dtype=np.float64), float(radius), weight)
 
     @property
     def empty(self) -> bool:
@@ -116,7 +146,29 @@ class CentrePlaneProfile:
     def none() -> "CentrePlaneProfile":
         """No profile: nothing is blocked (the compiled loops' default argument)."""
         z = np.zeros((0, 0), dtype=np.uint8)
-        return CentrePlaneProfile(z, z, np.array([0.0, 0.0, 1.0, 0.0]), 0.0)
+        return CentrePlaneProfile(z, z, np.array([0.0, 0.0, 1.0, 0.0]), 0.0, np.zeros((0, 0)))
+
+
+def _depth_inside(mask: np.ndarray) -> np.ndarray:
+    """Distance [raster cells] from each cell of ``mask`` to the edge of the mask (half a cell
+    less than to the nearest cell outside); 0 outside. Brute force over the edge cells, in
+    chunks: the raster of a hull is ~10^5 cells with ~10^3 on the edge."""
+    out = np.zeros(mask.shape)
+    inside = np.argwhere(mask)
+    outside = np.argwhere(~mask)
+    if inside.size == 0 or outside.size == 0:
+        return out + np.where(mask, np.inf, 0.0)
+    # only the outside cells that touch the mask can be nearest
+    pad = np.pad(mask, 1)
+    touch = np.zeros_like(mask)
+    for a, b in ((0, 1), (2, 1), (1, 0), (1, 2), (0, 0), (0, 2), (2, 0), (2, 2)):
+        touch |= pad[a:a + mask.shape[0], b:b + mask.shape[1]]
+    edge = np.argwhere(touch & ~mask).astype(np.float64)
+    for k in range(0, len(inside), 4096):
+        c = inside[k:k + 4096].astype(np.float64)
+        d2 = ((c[:, None, :] - edge[None, :, :]) ** 2).sum(axis=2).min(axis=1)
+        out[inside[k:k + 4096, 0], inside[k:k + 4096, 1]] = np.sqrt(d2) - 0.5
+    return out
 
 
 def _dilate(mask: np.ndarray, cells: float) -> np.ndarray:
