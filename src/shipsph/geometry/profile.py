@@ -18,7 +18,8 @@ blocking from 0 at the profile's edge to 1 half a dx inside it.
 
 The wall clamp and the penetration count always use the profile. The SUMS use it only with
 ``numerics.centre_plane_blocking`` (off by default; a blocked partner becomes a ghost,
-``gather.double``): at rest it is no better than keeping the pairs (docs/design-notes.md).
+``gather.double``): at rest it is no better than keeping the pairs, in a stream it is worse
+(docs/design-notes.md).
 """
 
 from __future__ import annotations
