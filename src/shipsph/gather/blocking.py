@@ -13,37 +13,38 @@ from __future__ import annotations
 
 import numpy as np
 
-from shipsph.backend import parallel, prange
+from shipsph.backend import device, parallel, prange
 from shipsph.geometry.profile import PROFILE_Y0, pair_blocked
 from shipsph.neighbours.window import cell_window, strip_range
 from shipsph.physics.params import R2
 
 
+@device
+def _has_pair_through(i, data, cell, start, shape, frame, r2max, y_plane, mask, pframe):
+    """True when particle i has a partner within the support behind the plane whose segment
+    crosses inside the profile (the first one found ends the scan)."""
+    xi, yi, zi = data[0, i], data[1, i], data[2, i]
+    x0, x1, y0, y1, z0, z1 = cell_window(cell[i], shape)
+    nx, ny = shape[0], shape[1]
+    for jz in range(z0, z1):
+        for jy in range(y0, y1):
+            a, b = strip_range(xi, yi, zi, jy, jz, x0, x1, frame, start, nx, ny)
+            for j in range(a, b):
+                yj = data[1, j]
+                if yj >= y_plane:
+                    continue
+                dx, dy, dz = data[0, j] - xi, yj - yi, data[2, j] - zi
+                if dx * dx + dy * dy + dz * dz < r2max and pair_blocked(xi, yi, zi, data[0, j], yj, data[2, j],
+                                                                          mask, pframe):
+                    return True
+    return False
+
+
 @parallel
 def _meets_profile(cand, data, cell, start, shape, frame, prm, mask, pframe, out):
-    r2max = prm[R2]
-    y_plane = pframe[PROFILE_Y0]
-    nx, ny = shape[0], shape[1]
     for t in prange(cand.size):
-        i = cand[t]
-        xi, yi, zi = data[0, i], data[1, i], data[2, i]
-        x0, x1, y0, y1, z0, z1 = cell_window(cell[i], shape)
-        found = False
-        for jz in range(z0, z1):
-            for jy in range(y0, y1):
-                if found:
-                    break
-                a, b = strip_range(xi, yi, zi, jy, jz, x0, x1, frame, start, nx, ny)
-                for j in range(a, b):
-                    yj = data[1, j]
-                    if yj >= y_plane:
-                        continue
-                    dx, dy, dz = data[0, j] - xi, yj - yi, data[2, j] - zi
-                    if dx * dx + dy * dy + dz * dz < r2max and pair_blocked(xi, yi, zi, data[0, j], yj, data[2, j],
-                                                                              mask, pframe):
-                        found = True
-                        break
-        out[t] = found
+        out[t] = _has_pair_through(cand[t], data, cell, start, shape, frame, prm[R2], pframe[PROFILE_Y0], mask,
+                                   pframe)
 
 
 def split_by_profile(data, cells, prm, frame, targets, profile) -> tuple[np.ndarray, np.ndarray]:

@@ -37,19 +37,37 @@ PROFILE_OX, PROFILE_OZ, PROFILE_DR, PROFILE_Y0 = 0, 1, 2, 3
 
 
 @device
-def pair_blocked(xi, yi, zi, xj, yj, zj, mask, frame):
-    """True when the segment from (xi, yi, zi), in front of the plane, to a partner behind
-    it crosses the plane inside the profile ``mask`` (uint8 (nx, nz) on ``frame``)."""
+def _crossing_cell(xi, yi, zi, xj, yj, zj, shape0, shape1, frame):
+    """The raster cell (ix, iz) where the segment from (xi, yi, zi), in front of the plane,
+    to a partner behind it crosses the plane; (-1, -1) for a partner in front of the plane
+    or a crossing off the raster (``shape0`` x ``shape1`` cells on ``frame``)."""
     y0 = frame[PROFILE_Y0]
-    if yj >= y0 or mask.shape[0] == 0:
-        return False
+    if yj >= y0 or shape0 == 0:
+        return -1, -1
     t = (yi - y0) / (yi - yj)
     inv = 1.0 / frame[PROFILE_DR]
     ix = int(math.floor((xi + t * (xj - xi) - frame[PROFILE_OX]) * inv))
     iz = int(math.floor((zi + t * (zj - zi) - frame[PROFILE_OZ]) * inv))
-    if ix < 0 or iz < 0 or ix >= mask.shape[0] or iz >= mask.shape[1]:
-        return False
-    return mask[ix, iz] != 0
+    if ix < 0 or iz < 0 or ix >= shape0 or iz >= shape1:
+        return -1, -1
+    return ix, iz
+
+
+@device
+def pair_blocked(xi, yi, zi, xj, yj, zj, mask, frame):
+    """True when the segment from (xi, yi, zi), in front of the plane, to a partner behind
+    it crosses the plane inside the profile ``mask`` (uint8 (nx, nz) on ``frame``)."""
+    ix, iz = _crossing_cell(xi, yi, zi, xj, yj, zj, mask.shape[0], mask.shape[1], frame)
+    return ix >= 0 and mask[ix, iz] != 0
+
+
+@device
+def pair_block_weight(xi, yi, zi, xj, yj, zj, weight, frame):
+    """How far the pair from (xi, yi, zi) to a partner behind the plane is blocked, 0 to 1:
+    ``weight`` (float (nx, nz) on ``frame``) at the point where its segment crosses the plane
+    (0 outside the profile, rising to 1 over the ramp inside its edge)."""
+    ix, iz = _crossing_cell(xi, yi, zi, xj, yj, zj, weight.shape[0], weight.shape[1], frame)
+    return weight[ix, iz] if ix >= 0 else 0.0
 
 
 def _inside_on_plane(pts: np.ndarray, mesh, y0: float, zs: np.ndarray) -> np.ndarray:
@@ -67,23 +85,6 @@ def _inside_on_plane(pts: np.ndarray, mesh, y0: float, zs: np.ndarray) -> np.nda
     if unsure.any():
         inside[unsure] = winding_number(pts[unsure], mesh) > 0.5
     return inside
-
-
-@device
-def pair_block_weight(xi, yi, zi, xj, yj, zj, weight, frame):
-    """How far the pair from (xi, yi, zi) to a partner behind the plane is blocked, 0 to 1:
-    ``weight`` (float (nx, nz) on ``frame``) at the point where its segment crosses the plane
-    (0 outside the profile, rising to 1 over the ramp inside its edge)."""
-    y0 = frame[PROFILE_Y0]
-    if yj >= y0 or weight.shape[0] == 0:
-        return 0.0
-    t = (yi - y0) / (yi - yj)
-    inv = 1.0 / frame[PROFILE_DR]
-    ix = int(math.floor((xi + t * (xj - xi) - frame[PROFILE_OX]) * inv))
-    iz = int(math.floor((zi + t * (zj - zi) - frame[PROFILE_OZ]) * inv))
-    if ix < 0 or iz < 0 or ix >= weight.shape[0] or iz >= weight.shape[1]:
-        return 0.0
-    return weight[ix, iz]
 
 
 @dataclass(frozen=True)
