@@ -7,8 +7,9 @@ first moment tr(B_i)/3 (1 for a consistent gradient), from a hydrostatic run's l
 RUN is the output folder of a `hydrostatic3d` run (case.toml and particles/*.vtkhdf). Each band
 of depth H / bands reports the mean of (p - rho0 g (H - z)) / (rho0 g H) over all its particles
 and over the inner columns (x and y at least R from the side walls), and the mean tr(B_i)/3 of
-both, B_i = sum_j F_ij V_j r_ji (x) r_ji over the fluid (no wall terms, so it is below 1 within R
-of a wall or the surface). Used by validation/README.md, "Multi-resolution" (session 18).
+both (the case's kernel), B_i = sum_j F_ij V_j r_ji (x) r_ji over the fluid (no wall terms, so it
+is below 1 within R of a wall or the surface). Used by validation/README.md, "Multi-resolution"
+(session 18).
 """
 
 from __future__ import annotations
@@ -21,51 +22,50 @@ import numpy as np
 
 from shipsph.cases.registry import load_config
 from shipsph.io.vtkhdf import read_vtkhdf
-from shipsph.kernels import make_kernel
+from shipsph.kernels import kernel_f, make_kernel
 
 G = 9.81
 RHO0 = 1000.0
 
 
-def first_moments(pos: np.ndarray, vol: np.ndarray, h: float, chunk: int = 256) -> np.ndarray:
+def _moment_terms(kernel, d2: np.ndarray) -> np.ndarray:
+    """F(r) r^2 of each pair at squared distance d2: zero for the particle itself and beyond R."""
+    return np.where(d2 > 0.0, kernel_f(kernel, np.sqrt(d2)) * d2, 0.0)
+
+
+def first_moments(pos: np.ndarray, vol: np.ndarray, kernel, chunk: int = 256) -> np.ndarray:
     """tr(B_i)/3 for every particle (brute force in chunks: tanks of a few thousand particles)."""
-    kernel = make_kernel("gaussian", h, 3)
-    c, r2max = kernel.c, kernel.radius**2
     out = np.empty(len(pos))
     for s in range(0, len(pos), chunk):
         d = pos[None, :, :] - pos[s:s + chunk, None, :]
-        r2 = np.einsum("ijk,ijk->ij", d, d)
-        f = np.where((r2 <= r2max) & (r2 > 0.0), 2.0 * c * np.exp(-r2 / h**2) / h**2, 0.0)
-        out[s:s + chunk] = (f * r2) @ vol / 3.0
+        out[s:s + chunk] = _moment_terms(kernel, np.einsum("ijk,ijk->ij", d, d)) @ vol / 3.0
     return out
 
 
-def lattice_moment(h_over_dx: float) -> float:
-    """tr(B)/3 of a particle in a simple cubic lattice of unit spacing, unbounded (continuum: 1)."""
-    n = int(3.0 * h_over_dx) + 1
+def lattice_moment(h_over_dx: float, kernel_name: str = "gaussian") -> float:
+    """tr(B)/3 of a particle in an unbounded simple cubic lattice of unit spacing (continuum: 1)."""
+    kernel = make_kernel(kernel_name, h_over_dx, 3)
+    n = int(kernel.radius) + 1
     g = np.arange(-n, n + 1, dtype=float)
     pos = np.stack(np.meshgrid(g, g, g, indexing="ij"), axis=-1).reshape(-1, 3)
-    kernel = make_kernel("gaussian", h_over_dx, 3)
-    r2 = np.einsum("ij,ij->i", pos, pos)
-    f = np.where((r2 <= kernel.radius**2) & (r2 > 0.0), 2.0 * kernel.c * np.exp(-r2 / h_over_dx**2) / h_over_dx**2, 0.0)
-    return float(f @ r2 / 3.0)
+    return float(_moment_terms(kernel, np.einsum("ij,ij->i", pos, pos)).sum() / 3.0)
 
 
 def bands(run: Path, n_bands: int = 5) -> list[dict]:
+    if not (run / "case.toml").is_file():
+        raise SystemExit(f"{run}: no case.toml; expected the output folder of a hydrostatic3d run")
     cfg = load_config(str(run / "case.toml"))
     g, nc = cfg.geometry, cfg.numerics
-    if nc.kernel != "gaussian":
-        raise SystemExit(f"{run}: pressure_bands.py knows the Gaussian kernel only, not {nc.kernel!r}")
     H = g.depth
-    h = nc.h_over_dx * H / g.depth_over_dx
+    kernel = make_kernel(nc.kernel, nc.h_over_dx * H / g.depth_over_dx, 3)
     snap = sorted((run / "particles").glob("*.vtkhdf"))
     if not snap:
         raise SystemExit(f"{run}: no particles/*.vtkhdf snapshot")
     pos, data, _ = read_vtkhdf(snap[-1])
     err = (data["pressure"] - RHO0 * G * (H - pos[:, 2])) / (RHO0 * G * H)
-    moment = first_moments(pos, data["mass"] / data["density"], h)
-    lo, hi, R = pos.min(0), pos.max(0), 3.0 * h
-    inner = np.all((pos[:, :2] > lo[:2] + R) & (pos[:, :2] < hi[:2] - R), axis=1)
+    moment = first_moments(pos, data["mass"] / data["density"], kernel)
+    lo, hi = pos.min(0), pos.max(0)
+    inner = np.all((pos[:, :2] > lo[:2] + kernel.radius) & (pos[:, :2] < hi[:2] - kernel.radius), axis=1)
     rows = []
     for b in range(n_bands):
         z0, z1 = b * H / n_bands, (b + 1) * H / n_bands
@@ -89,12 +89,14 @@ def main() -> None:
         return
     if a.run is None:
         ap.error("give a RUN folder or --lattice")
+    rows = bands(a.run, a.bands)
     print(f"{'z/H':>9} {'n':>5} {'p err':>8} {'inner':>8} {'trB/3':>7} {'inner':>7}")
-    for r in bands(a.run, a.bands):
-        fmt = lambda v, spec: "-" if v is None else format(v, spec)  # noqa: E731
+    for r in rows:
+        p_in, m_in = r["p_err_mean_inner"], r["moment_inner"]
+        p_inner = "-" if p_in is None else f"{100 * p_in:+7.2f}%"
+        m_inner = "-" if m_in is None else f"{m_in:7.4f}"
         print(f"{r['z0_over_H']:.2f}-{r['z1_over_H']:.2f} {r['particles']:5d} {100 * r['p_err_mean']:+7.2f}% "
-              f"{fmt(r['p_err_mean_inner'] and 100 * r['p_err_mean_inner'], '+7.2f')}% {r['moment']:7.4f} "
-              f"{fmt(r['moment_inner'], '7.4f')}")
+              f"{p_inner:>8} {r['moment']:7.4f} {m_inner:>7}")
 
 
 if __name__ == "__main__":

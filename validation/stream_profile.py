@@ -17,6 +17,7 @@ import math
 import numpy as np
 
 from shipsph.cases import build
+from shipsph.geometry.lattice import is_coarse
 
 G = 9.81
 
@@ -35,7 +36,7 @@ def main() -> None:
     st = sim.model.store
     x, z, u, mass = st["x"], st["z"], st["u"], st["m"]
     middle = (x > 0.4 * g.length) & (x < 0.8 * g.length)
-    coarse = mass > 1.5 * mass.min()
+    coarse = is_coarse(mass / sim.model.scheme.rho0, sim.model.options.dx, 3)
     width = g.depth / a.bands
     print(f"channel3d {' '.join(a.overrides)}: U = {U:.4f} m/s")
     for b in range(a.bands):
