@@ -229,3 +229,46 @@ def test_far_side_elements_bound_the_ghosts_without_a_flux():
     np.testing.assert_allclose(ghost[1], moving[1], rtol=1e-12)
     assert ghost[2] == moving[2] == plain[2]
     assert abs(ghost[0] - plain[0]) > 1e-3 * abs(plain[0])  # the far face sees the image's flux
+
+
+def test_far_side_wall_pressure_reads_the_image_velocity():
+    """numerics.far_side_pressure = 'image': an element behind the symmetry plane is wetted by
+    the images' water, so its wall pressure (seed eq. 10) takes the image's normal velocity
+    (u, -v, w) while the divergence keeps the particle's own flux term (the constant-field
+    identity): the pressure part equals the plain loop's with the far face moving at
+    (0, 2 v_i, 0), the density part the unmoved plain loop's, and nothing changes without a
+    plane or for a particle with v = 0."""
+    from shipsph.boundaries import WallOptions, add_wall_terms, walls_from_mesh
+    from shipsph.boundaries.normal_flux import GammaTable
+
+    t = 0.5 * DX
+    plate = box_mesh([0.2, -t, 0.2], [0.6, t, 0.5])
+    k = make_kernel("gaussian", 1.33 * DX, 3)
+    walls = walls_from_mesh(plate, 0.5 * DX, fluid_inside=False)
+    grid = CellGrid.covering([0.0, -0.2, 0.0], [0.8, 0.2, 0.7], k.radius * 1.2, 3, reach=2)
+    walls.sort_into(grid)
+    data = np.zeros((8, 1))
+    data[0:3, 0] = [0.4 + 0.1 * DX, t + 0.6 * DX, 0.35 + 0.1 * DX]
+    data[3:6, 0] = [0.05, -0.1, 0.02]
+    data[6, 0] = 1000.5
+    _, cells = build_cell_list(grid, data[0:3], np.zeros(1, dtype=np.int64))
+    prm = pack_params(SchemeParams(k, 1000.0, 20.0, gravity=(0, 0, -9.81)))
+    p = np.array([200.0])
+
+    def terms(w, opts):
+        drho, gradp, gamma = np.zeros(1), np.zeros((3, 1)), np.zeros(1)
+        add_wall_terms(data, p, cells, prm, w, GammaTable(k), opts, drho, gradp, gamma)
+        return drho[0], gradp[:, 0].copy(), gamma[0]
+
+    image = terms(walls, WallOptions(mirror_y0=0.0))
+    plain = terms(walls, WallOptions())
+    far = walls.pos[1] < 0
+    assert far.sum() > 10
+    walls.vel[:, far] = np.array([[0.0], [2.0 * data[4, 0]], [0.0]])
+    moving = terms(walls, WallOptions())
+    walls.vel[:, far] = 0.0
+    np.testing.assert_allclose(image[1], moving[1], rtol=1e-12)
+    assert image[0] == plain[0] and image[2] == plain[2]
+    assert np.abs(image[1] - plain[1]).max() > 1e-2 * np.abs(plain[1]).max()  # the far face's impact term
+    data[4, 0] = 0.0
+    np.testing.assert_array_equal(terms(walls, WallOptions(mirror_y0=0.0))[1], terms(walls, WallOptions())[1])

@@ -20,6 +20,7 @@ def test_towed_wigley_starts_smoothly_without_leaks(tmp_path):
     sim = build("towing", COARSE)
     m = sim.model
     assert m.walls.n_bodies == 2 and m.openings is not None
+    assert m.wall_options.mirror_y0 == 0.0  # the far face of the thin bow reads the images' velocity
     args = ["run", "towing", "--out", str(tmp_path / "tow")]
     for item in COARSE:
         args += ["--set", item]

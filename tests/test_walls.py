@@ -164,3 +164,37 @@ def test_gamma_through_the_cell_list_equals_the_brute_force_one():
     a, b = gamma_at(pts, m.walls, m.kernel), gamma_near(pts, m.walls, m.kernel, m.gamma_table)
     assert (a < 0.9).sum() > 1000  # many points feel a wall
     assert np.max(np.abs(a - b)) < 1e-13
+
+
+def test_the_penetration_count_reads_the_nearest_face_not_an_overhang():
+    """A body whose top overhangs its sloping sides (a V-shaped prism; the Wigley's deck over
+    its flank): water beside the slope lies behind the top face's plane, within the support
+    and under one of its elements, yet outside the body. Only a particle behind the plane of
+    its nearest element counts as inside (the old any-element test flagged the first case)."""
+    from shipsph.boundaries import count_inside_walls
+    from shipsph.neighbours.cells import CellGrid
+
+    a, lx = 0.1, 0.4  # section: (y, z) = (-a, 0), (a, 0), (0, -a), apex down; x from 0 to lx
+    v = np.array([[x, y, z] for x in (0.0, lx) for (y, z) in ((-a, 0.0), (a, 0.0), (0.0, -a))])
+    faces = np.array([[0, 2, 1], [3, 4, 5],  # the ends
+                      [0, 1, 4], [0, 4, 3],  # top, z = 0
+                      [1, 2, 5], [1, 5, 4],  # +y slope
+                      [2, 0, 3], [2, 3, 5]])  # -y slope
+    prism = TriangleMesh(v, faces)
+    c = prism.corners
+    vol = np.einsum("ij,ij->i", c[:, 0], np.cross(c[:, 1], c[:, 2])).sum() / 6
+    prism = prism if vol > 0 else prism.flipped()
+    walls = walls_from_mesh(prism, DX / 2, fluid_inside=False)
+    k = make_kernel("gaussian", 1.33 * DX, 3)
+    grid = CellGrid.covering([-0.1, -0.3, -0.3], [0.5, 0.3, 0.2], k.radius * 1.2, 3, reach=2)
+    walls.sort_into(grid)
+    s = 1 / np.sqrt(2)
+    beside = [0.2 + 0.1 * DX, 0.7 * a + 0.5 * DX * s, -0.3 * a - 0.5 * DX * s]  # 0.5 dx off the +y slope
+    inside = [0.2 + 0.1 * DX, 0.0, -0.3 * a]
+    for point, expected in ((beside, 0), (inside, 1)):
+        data = np.zeros((8, 1))
+        data[0:3, 0] = point
+        cell = grid.cell_ids(data[0:3])
+        d_top = -point[2]  # depth below the top's plane: within the support, behind that plane
+        assert 0 < d_top < k.radius
+        assert count_inside_walls(data, cell, grid, walls, k.radius) == expected

@@ -14,11 +14,11 @@ import math
 
 import numpy as np
 
+from shipsph.backend import parallel, prange
 from shipsph.geometry.profile import CentrePlaneProfile, pair_blocked
 from shipsph.neighbours.window import cell_window
 
 _NO_PROFILE = CentrePlaneProfile.none()
-from shipsph.backend import parallel, prange
 
 
 @parallel
@@ -78,15 +78,53 @@ def clamp_to_walls(data, cell, grid, walls, d_min: float, d_back: float, n=None,
     return int(events.sum())
 
 
+@parallel
+def _behind_nearest(n, data, cell, shape, wpos, wn, area, wstart, dim, r2max, d_back, inside, mask, pframe):
+    """inside[i] = 1 when particle i lies behind the plane of its nearest element (by
+    centroid, the first in sorted order on a tie), less than d_back behind it and under it."""
+    nx, ny = shape[0], shape[1]
+    for i in prange(n):
+        x0, x1, y0, y1, z0, z1 = cell_window(cell[i], shape)
+        best, kbest = r2max, -1
+        for jz in range(z0, z1):
+            for jy in range(y0, y1):
+                row = nx * (jy + ny * jz)
+                for k in range(wstart[row + x0], wstart[row + x1 + 1]):
+                    rx = wpos[0, k] - data[0, i]
+                    ry = wpos[1, k] - data[1, i]
+                    rz = wpos[2, k] - data[2, i]
+                    r2 = rx * rx + ry * ry + rz * rz
+                    if r2 >= best:
+                        continue
+                    if pair_blocked(data[0, i], data[1, i], data[2, i], wpos[0, k], wpos[1, k], wpos[2, k], mask, pframe):
+                        continue  # the far side of a half hull (geometry.profile)
+                    best, kbest = r2, k
+        inside[i] = 0
+        if kbest < 0:
+            continue
+        k = kbest
+        rx, ry, rz = wpos[0, k] - data[0, i], wpos[1, k] - data[1, i], wpos[2, k] - data[2, i]
+        d = rx * wn[0, k] + ry * wn[1, k] + rz * wn[2, k]
+        if d >= 0.0 or d < -d_back:
+            continue
+        tx, ty, tz = rx - d * wn[0, k], ry - d * wn[1, k], rz - d * wn[2, k]
+        foot = area[k] if dim == 2 else math.sqrt(area[k])
+        if tx * tx + ty * ty + tz * tz < foot * foot:
+            inside[i] = 1
+
+
 def count_inside_walls(data, cell, grid, walls, d_back: float, n=None, profile=None) -> int:
-    """Particles behind a wall element plane (d < 0) under an element: penetrations
-    (``profile`` as in ``clamp_to_walls``)."""
+    """Penetrations: particles behind the plane of their *nearest* wall element (d < 0, at
+    most d_back, under it; ``profile`` as in ``clamp_to_walls``). Any element plane would
+    also flag water outside a body, under an overhang (the Wigley's deck panels over its
+    flank, which narrows below the deck: 36 false alarms at T/dx = 3); the nearest face
+    tells a particle's side of a closed surface (the exact test for hulls is the winding
+    number, ``inside_hull``)."""
     n = data.shape[1] if n is None else n
     if walls.n == 0 or n == 0:
         return 0
-    probe = np.array(data[:, :n], copy=True)
-    events = np.zeros(n, dtype=np.int8)
+    inside = np.zeros(n, dtype=np.int8)
     pr = _NO_PROFILE if profile is None else profile
-    _clamp(n, probe, cell, grid.shape_array, walls.pos, walls.normal, walls.vel, walls.area,
-           walls.cells.start, walls.dim, grid.search_radius**2, 0.0, d_back, events, pr.mask, pr.frame)
-    return int(events.sum())
+    _behind_nearest(n, data, cell, grid.shape_array, walls.pos, walls.normal, walls.area, walls.cells.start,
+                    walls.dim, grid.search_radius**2, d_back, inside, pr.mask, pr.frame)
+    return int(inside.sum())

@@ -32,7 +32,7 @@ from shipsph.physics.params import C0, GX, GY, GZ, INV_H2, KC, KID, R2
 
 
 @parallel
-def _body_forces(targets, data, p, vol, cell, shape, prm, wpos, wn, wvel, wacc, area, body, wstart, vis, out):
+def _body_forces(targets, data, p, vol, cell, shape, prm, wpos, wn, wvel, wacc, area, body, wstart, vis, y_mirror, out):
     kid = int(prm[KID])
     inv_h2, kc, r2max, c0 = prm[INV_H2], prm[KC], prm[R2], prm[C0]
     gxx, gyy, gzz = prm[GX], prm[GY], prm[GZ]
@@ -55,6 +55,8 @@ def _body_forces(targets, data, p, vol, cell, shape, prm, wpos, wn, wvel, wacc, 
                         continue
                     w, f = kernel_wf(kid, r2, inv_h2, kc)
                     un = (ui - wvel[0, k]) * nkx + (vi - wvel[1, k]) * nky + (wi - wvel[2, k]) * nkz
+                    if wpos[1, k] < y_mirror:  # wetted by the images (WallOptions.mirror_y0)
+                        un -= (vi + vi) * nky
                     pk = pi_ + rhoi * c0 * un + rhoi * (
                         (gxx - wacc[0, k]) * rx + (gyy - wacc[1, k]) * ry + (gzz - wacc[2, k]) * rz)
                     c = s * (pk + pi_) * w * area[k]
@@ -64,14 +66,16 @@ def _body_forces(targets, data, p, vol, cell, shape, prm, wpos, wn, wvel, wacc, 
                     out[t, b, 2] += c * nkz
 
 
-def body_forces(data, p, vol, cells, prm, walls, visibility: float | None, targets) -> np.ndarray:
-    """(n_bodies, 3) momentum-exchange force [N] on every body (body 0 is the tank)."""
+def body_forces(data, p, vol, cells, prm, walls, visibility: float | None, targets,
+                mirror_y0: float = -np.inf) -> np.ndarray:
+    """(n_bodies, 3) momentum-exchange force [N] on every body (body 0 is the tank), with the
+    wall pressure of the dynamics (``WallOptions.mirror_y0`` included)."""
     nb = walls.n_bodies
     out = np.zeros((targets.size, nb, 3))
     if walls.n:
         vis = np.inf if visibility is None else float(visibility)
         _body_forces(targets, data, p, vol, cells.cell, cells.grid.shape_array, prm, walls.pos, walls.normal,
-                     walls.vel, walls.acc, walls.area, walls.body, walls.cells.start, vis, out)
+                     walls.vel, walls.acc, walls.area, walls.body, walls.cells.start, vis, float(mirror_y0), out)
     return out.sum(axis=0)
 
 

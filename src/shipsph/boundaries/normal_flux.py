@@ -38,11 +38,18 @@ _NO_PROFILE = CentrePlaneProfile.none()
 @dataclass(frozen=True)
 class WallOptions:
     """gamma: divide grad p by the geometric gamma (R1; False = the seed as written).
-    visibility: R3 distance [m] (None disables the test). gamma_min: lower clip."""
+    visibility: R3 distance [m] (None disables the test). gamma_min: lower clip.
+    mirror_y0: a half domain's symmetry plane y = y0 (-inf: none). An element behind it
+    (a half hull's far side, within reach where the hull is thinner than the support) is
+    wetted by the images' water, so its wall pressure takes the normal velocity of the
+    particle's image, (u_i, -v_i, w_i), not the particle's own: seen through a thin bow the
+    far face would otherwise read the stream's approach to the near face, doubled, as an
+    impact (rho c0 2 U sin(theta), several rho U^2)."""
 
     gamma: bool = True
     visibility: float | None = None
     gamma_min: float = 0.05
+    mirror_y0: float = -math.inf
 
 
 class GammaTable:
@@ -119,7 +126,7 @@ def _gamma_element(dim, xi, yi, zi, k, wpos, wn, area, corners, size, quad, dn, 
 @parallel
 def _wall_terms(
     targets, data, p, cell, shape, frame, prm, wpos, wn, wvel, wacc, area, corners, size, quad, wstart,
-    mass, inv_ds, omega, use_gamma, vis, gamma_min, drho, gradp, gamma, mask, pframe,
+    mass, inv_ds, omega, use_gamma, vis, gamma_min, y_mirror, drho, gradp, gamma, mask, pframe,
 ):
     kid = int(prm[KID])
     inv_h2, kc, r2max, c0 = prm[INV_H2], prm[KC], prm[R2], prm[C0]
@@ -149,13 +156,17 @@ def _wall_terms(
                         continue
                     w, f = kernel_wf(kid, r2, inv_h2, kc)
                     un = (ui - wvel[0, k]) * nkx + (vi - wvel[1, k]) * nky + (wi - wvel[2, k]) * nkz
+                    # the wall pressure's normal velocity: the image's behind the symmetry plane
+                    unp = un - (vi + vi) * nky if wpos[1, k] < y_mirror else un
                     # a far-side element seen through a half hull (R3, geometry.profile): it
                     # bounds the ghost water of the fluid passes (gather.double), which moves
                     # with i's mirrored velocity (u_i, -v_i, w_i); its geometry stays
                     hid = pair_block_weight(xi, yi, zi, wpos[0, k], wpos[1, k], wpos[2, k], mask, pframe)
                     if hid > 0.0:
                         un += hid * (-(vi + vi) * nky)
-                    pk = pi_ + rhoi * c0 * un + rhoi * (
+                        if y_mirror == -math.inf:
+                            unp = un
+                    pk = pi_ + rhoi * c0 * unp + rhoi * (
                         (gxx - wacc[0, k]) * rx + (gyy - wacc[1, k]) * ry + (gzz - wacc[2, k]) * rz)
                     sw = w * area[k]
                     divw -= un * sw
@@ -193,7 +204,8 @@ def add_wall_terms(data, p, cells, prm, walls, table: GammaTable, opts: WallOpti
     _wall_terms(
         targets, data, p, cells.cell, cells.grid.shape_array, cells.grid.scan_frame(math.sqrt(prm[R2]), 0.0), prm, walls.pos, walls.normal, walls.vel,
         walls.acc, walls.area, walls.corners, walls.size, walls.quad, walls.cells.start, table.mass, table.inv_ds,
-        table.omega, bool(opts.gamma), vis, float(opts.gamma_min), drho, gradp, gamma, pr.weight, pr.frame,
+        table.omega, bool(opts.gamma), vis, float(opts.gamma_min), float(opts.mirror_y0), drho, gradp, gamma,
+        pr.weight, pr.frame,
     )
 
 

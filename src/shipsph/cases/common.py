@@ -106,7 +106,9 @@ def model_parts(cfg: Config, *, dim: int, dx: float, fluid: Fluid, tank_mesh, do
                            symmetry_plane=symmetry_plane, block_pairs=nc.centre_plane_blocking,
                            precision=nc.precision)
     return ModelParts(store, scheme, walls,
-                      WallOptions(gamma=nc.gamma, visibility=vis), grid, options, profile, fluid.layers)
+                      WallOptions(gamma=nc.gamma, visibility=vis,
+                                  mirror_y0=0.0 if symmetry_plane and nc.far_side_pressure == "image" else -math.inf),
+                      grid, options, profile, fluid.layers)
 
 
 def support_radius(nc, dx: float, dim: int) -> float:
