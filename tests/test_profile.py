@@ -191,12 +191,11 @@ def test_the_clamp_ignores_the_far_side_of_a_thin_half_hull():
     assert events == 1 and y == pytest.approx(t + 0.25 * DX) and v == 0.0  # onto d_min from the near face
 
 
-def test_far_side_elements_bound_the_ghosts_without_a_flux():
-    """A particle beside a thin half hull keeps the far-side elements' geometry (gamma, the
-    pressure term's weights), and their flux is that of its ghosts, which move as its image
-    (u, -v, w): with the profile its wall terms are those of the plain loop with the far face
-    moving at u_i - (u_i, -v_i, w_i) = (0, 2 v_i, 0)."""
-    from shipsph.boundaries import WallOptions, add_wall_terms, walls_from_mesh
+def _beside_a_thin_plate():
+    """A plate thinner than the support across the symmetry plane y = 0 (a thin half hull) and
+    one moving particle beside it: ``terms(opts, profile)`` gives its wall terms (density
+    rate, grad p, gamma)."""
+    from shipsph.boundaries import add_wall_terms, walls_from_mesh
     from shipsph.boundaries.normal_flux import GammaTable
 
     t = 0.5 * DX
@@ -205,7 +204,6 @@ def test_far_side_elements_bound_the_ghosts_without_a_flux():
     walls = walls_from_mesh(plate, 0.5 * DX, fluid_inside=False)
     grid = CellGrid.covering([0.0, -0.2, 0.0], [0.8, 0.2, 0.7], k.radius * 1.2, 3, reach=2)
     walls.sort_into(grid)
-    profile = CentrePlaneProfile.of_hull(plate, 0.25 * DX, grid.search_radius)
     data = np.zeros((8, 1))
     data[0:3, 0] = [0.4 + 0.1 * DX, t + 0.6 * DX, 0.35 + 0.1 * DX]
     data[3:6, 0] = [0.05, -0.1, 0.02]
@@ -214,17 +212,29 @@ def test_far_side_elements_bound_the_ghosts_without_a_flux():
     prm = pack_params(SchemeParams(k, 1000.0, 20.0, gravity=(0, 0, -9.81)))
     p = np.array([200.0])
 
-    def terms(w, pr):
+    def terms(opts, profile=None):
         drho, gradp, gamma = np.zeros(1), np.zeros((3, 1)), np.zeros(1)
-        add_wall_terms(data, p, cells, prm, w, GammaTable(k), WallOptions(), drho, gradp, gamma, profile=pr)
+        add_wall_terms(data, p, cells, prm, walls, GammaTable(k), opts, drho, gradp, gamma, profile=profile)
         return drho[0], gradp[:, 0].copy(), gamma[0]
 
-    ghost = terms(walls, profile)
-    plain = terms(walls, None)
+    return plate, walls, grid, data, terms
+
+
+def test_far_side_elements_bound_the_ghosts_without_a_flux():
+    """A particle beside a thin half hull keeps the far-side elements' geometry (gamma, the
+    pressure term's weights), and their flux is that of its ghosts, which move as its image
+    (u, -v, w): with the profile its wall terms are those of the plain loop with the far face
+    moving at u_i - (u_i, -v_i, w_i) = (0, 2 v_i, 0)."""
+    from shipsph.boundaries import WallOptions
+
+    plate, walls, grid, data, terms = _beside_a_thin_plate()
+    profile = CentrePlaneProfile.of_hull(plate, 0.25 * DX, grid.search_radius)
+    ghost = terms(WallOptions(), profile)
+    plain = terms(WallOptions())
     far = walls.pos[1] < 0
     assert far.sum() > 10
     walls.vel[:, far] = np.array([[0.0], [2.0 * data[4, 0]], [0.0]])
-    moving = terms(walls, None)
+    moving = terms(WallOptions())
     np.testing.assert_allclose(ghost[0], moving[0], rtol=1e-12)
     np.testing.assert_allclose(ghost[1], moving[1], rtol=1e-12)
     assert ghost[2] == moving[2] == plain[2]
@@ -238,37 +248,18 @@ def test_far_side_wall_pressure_reads_the_image_velocity():
     identity): the pressure part equals the plain loop's with the far face moving at
     (0, 2 v_i, 0), the density part the unmoved plain loop's, and nothing changes without a
     plane or for a particle with v = 0."""
-    from shipsph.boundaries import WallOptions, add_wall_terms, walls_from_mesh
-    from shipsph.boundaries.normal_flux import GammaTable
+    from shipsph.boundaries import WallOptions
 
-    t = 0.5 * DX
-    plate = box_mesh([0.2, -t, 0.2], [0.6, t, 0.5])
-    k = make_kernel("gaussian", 1.33 * DX, 3)
-    walls = walls_from_mesh(plate, 0.5 * DX, fluid_inside=False)
-    grid = CellGrid.covering([0.0, -0.2, 0.0], [0.8, 0.2, 0.7], k.radius * 1.2, 3, reach=2)
-    walls.sort_into(grid)
-    data = np.zeros((8, 1))
-    data[0:3, 0] = [0.4 + 0.1 * DX, t + 0.6 * DX, 0.35 + 0.1 * DX]
-    data[3:6, 0] = [0.05, -0.1, 0.02]
-    data[6, 0] = 1000.5
-    _, cells = build_cell_list(grid, data[0:3], np.zeros(1, dtype=np.int64))
-    prm = pack_params(SchemeParams(k, 1000.0, 20.0, gravity=(0, 0, -9.81)))
-    p = np.array([200.0])
-
-    def terms(w, opts):
-        drho, gradp, gamma = np.zeros(1), np.zeros((3, 1)), np.zeros(1)
-        add_wall_terms(data, p, cells, prm, w, GammaTable(k), opts, drho, gradp, gamma)
-        return drho[0], gradp[:, 0].copy(), gamma[0]
-
-    image = terms(walls, WallOptions(mirror_y0=0.0))
-    plain = terms(walls, WallOptions())
+    _, walls, _, data, terms = _beside_a_thin_plate()
+    image = terms(WallOptions(mirror_y0=0.0))
+    plain = terms(WallOptions())
     far = walls.pos[1] < 0
     assert far.sum() > 10
     walls.vel[:, far] = np.array([[0.0], [2.0 * data[4, 0]], [0.0]])
-    moving = terms(walls, WallOptions())
+    moving = terms(WallOptions())
     walls.vel[:, far] = 0.0
     np.testing.assert_allclose(image[1], moving[1], rtol=1e-12)
     assert image[0] == plain[0] and image[2] == plain[2]
     assert np.abs(image[1] - plain[1]).max() > 1e-2 * np.abs(plain[1]).max()  # the far face's impact term
     data[4, 0] = 0.0
-    np.testing.assert_array_equal(terms(walls, WallOptions(mirror_y0=0.0))[1], terms(walls, WallOptions())[1])
+    np.testing.assert_array_equal(terms(WallOptions(mirror_y0=0.0))[1], terms(WallOptions())[1])
