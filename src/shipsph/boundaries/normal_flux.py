@@ -157,7 +157,8 @@ def _wall_terms(
                     w, f = kernel_wf(kid, r2, inv_h2, kc)
                     un = (ui - wvel[0, k]) * nkx + (vi - wvel[1, k]) * nky + (wi - wvel[2, k]) * nkz
                     # the wall pressure's normal velocity: the image's behind the symmetry plane
-                    unp = un - (vi + vi) * nky if wpos[1, k] < y_mirror else un
+                    # (a select, not a branch: the sorted elements alternate sides within a cell)
+                    unp = un - (vi + vi) * nky * (wpos[1, k] < y_mirror)
                     # a far-side element seen through a half hull (R3, geometry.profile): it
                     # bounds the ghost water of the fluid passes (gather.double), which moves
                     # with i's mirrored velocity (u_i, -v_i, w_i); its geometry stays
