@@ -55,8 +55,7 @@ def _body_forces(targets, data, p, vol, cell, shape, prm, wpos, wn, wvel, wacc, 
                         continue
                     w, f = kernel_wf(kid, r2, inv_h2, kc)
                     un = (ui - wvel[0, k]) * nkx + (vi - wvel[1, k]) * nky + (wi - wvel[2, k]) * nkz
-                    if wpos[1, k] < y_mirror:  # wetted by the images (WallOptions.mirror_y0)
-                        un -= (vi + vi) * nky
+                    un -= (vi + vi) * nky * (wpos[1, k] < y_mirror)  # the images' (WallOptions.mirror_y0)
                     pk = pi_ + rhoi * c0 * un + rhoi * (
                         (gxx - wacc[0, k]) * rx + (gyy - wacc[1, k]) * ry + (gzz - wacc[2, k]) * rz)
                     c = s * (pk + pi_) * w * area[k]

@@ -156,17 +156,16 @@ def _wall_terms(
                         continue
                     w, f = kernel_wf(kid, r2, inv_h2, kc)
                     un = (ui - wvel[0, k]) * nkx + (vi - wvel[1, k]) * nky + (wi - wvel[2, k]) * nkz
-                    # the wall pressure's normal velocity: the image's behind the symmetry plane
-                    # (a select, not a branch: the sorted elements alternate sides within a cell)
-                    unp = un - (vi + vi) * nky * (wpos[1, k] < y_mirror)
-                    # a far-side element seen through a half hull (R3, geometry.profile): it
-                    # bounds the ghost water of the fluid passes (gather.double), which moves
-                    # with i's mirrored velocity (u_i, -v_i, w_i); its geometry stays
+                    # Behind the symmetry plane the water is the images', moving with (u_i, -v_i,
+                    # w_i): un - 2 v_i n_y. The wall pressure reads it there (WallOptions.mirror_y0;
+                    # a select, not a branch: a cell's sorted elements alternate sides). With the
+                    # centre-plane blocking (geometry.profile, weight hid) the far-side elements
+                    # bound the ghosts of the fluid passes (gather.double), which move the same
+                    # way, so the flux reads it too; the geometry stays.
                     hid = pair_block_weight(xi, yi, zi, wpos[0, k], wpos[1, k], wpos[2, k], mask, pframe)
-                    if hid > 0.0:
-                        un += hid * (-(vi + vi) * nky)
-                        if y_mirror == -math.inf:
-                            unp = un
+                    image = (vi + vi) * nky
+                    unp = un - image * max(hid, 1.0 * (wpos[1, k] < y_mirror))
+                    un -= image * hid
                     pk = pi_ + rhoi * c0 * unp + rhoi * (
                         (gxx - wacc[0, k]) * rx + (gyy - wacc[1, k]) * ry + (gzz - wacc[2, k]) * rz)
                     sw = w * area[k]
