@@ -85,6 +85,12 @@ def test_towed_wigley_starts_smoothly_without_leaks(tmp_path):
     report = (post / "report.md").read_text()
     assert "Wigley (formula) at Fr = 0.3" in report and "T/dx = 2" in report
     assert f"{summary['resistance']['c_w_michell']:.3g}" in report and "`hull_profile.csv`" in report
+    # the start-up transient the case's ramp leaves (too short a run for its period's mean)
+    ref = json.loads((tmp_path / "tow" / "reference.json").read_text())
+    transient = ref["startup_transient"]
+    assert transient["ramp_time"] == pytest.approx(g.ramp_time * g.length / stream.speed)
+    assert 0.0 < transient["excitation"] < 1.0 and transient["period"] > 0.0
+    assert f"period {transient['period'] * stream.speed / g.length:.3g} L/U" in report
 
 
 def test_an_stl_hull_runs_end_to_end_with_its_report(tmp_path):
@@ -141,3 +147,25 @@ def test_steadiness_reads_the_drag_halves_and_the_water_against_the_particle_cou
                                                           / np.mean(table["c_total"][sel]))
     assert s["water_volume_swing"] == 0.0
     assert s["fluid_volume_swing"] == pytest.approx(0.008 * 6 / 11 / (1 + 0.008 * 5 / 11))
+    assert s["c_pressure_range"] == pytest.approx(0.001 / np.mean(table["c_total"][sel]))
+
+
+def test_steadiness_averages_out_the_start_up_transient():
+    """With the towing case's start-up transient (period, ramp): the drag's mean over the last
+    whole period, and the steady value fitted under the decaying oscillation from 1 L/U after
+    the ramp on, both near the steady drag where the window's plain mean is not."""
+    from shipsph.postprocess import steadiness
+
+    period, ramp, l_over_u = 3.17, 0.53, 1.064
+    t = np.linspace(0.0, 5.32, 51)
+    c = np.where(t > ramp, 0.005 + 0.004 / np.sqrt(np.maximum(t, 1e-3)) * np.cos(2 * np.pi * t / period), 0.0)
+    table = {"time": t, "c_total": c}
+    sel = t >= 5.32 - l_over_u - 1e-12
+    s = steadiness(table, sel, {"period": period, "ramp_time": ramp}, l_over_u)
+    assert s["last_period_window"] == pytest.approx([t[t >= 5.32 - period - 1e-12][0], 5.32])
+    assert s["c_pressure_last_period"] == pytest.approx(0.005, rel=0.05)
+    fit = s["c_pressure_steady_fit"]
+    assert fit["window"][0] == pytest.approx(t[t >= ramp + l_over_u][0])
+    assert fit["steady"] == pytest.approx(0.005, rel=1e-6)
+    assert abs(np.mean(c[sel]) - 0.005) > 0.1 * 0.005  # what the last L/U alone reads
+    assert "c_pressure_steady_fit" not in steadiness(table, sel, {"period": period, "ramp_time": 3.0}, l_over_u)

@@ -32,6 +32,7 @@ from shipsph.config import ConfigError, apply_overrides
 from shipsph.diagnostics import elevation, free_surface, vorticity
 from shipsph.diagnostics.linear_waves import patch_elevation
 from shipsph.diagnostics.breaking import breaking_history
+from shipsph.diagnostics.startup_transient import steady_fit
 from shipsph.diagnostics.surface import free_surface_mesh
 from shipsph.diagnostics.cut_resistance import cut_resistance
 from shipsph.diagnostics.thin_ship import G, RHO, michell, wave_elevation
@@ -359,17 +360,33 @@ def _wavemaker_measures(table: dict, ref: dict) -> dict:
             "decay_rate_per_m": beta}
 
 
-def steadiness(table: dict, sel: np.ndarray) -> dict:
+def steadiness(table: dict, sel: np.ndarray, transient: dict | None = None, l_over_u: float | None = None) -> dict:
     """How steady a ship run is over the rows ``sel`` of its diagnostics (the averaging window):
     the pressure drag's means over the window's two halves and their difference over the whole
-    mean, and the largest deviation of the water volume from its window mean (``water_volume``,
-    counted continuously; ``fluid_volume``, the particles' count, beside it)."""
+    mean, its range (max - min) over the mean, and the largest deviation of the water volume
+    from its window mean (``water_volume``, counted continuously; ``fluid_volume``, the
+    particles' count, beside it). With the start-up transient (the towing case's reference:
+    its ``period`` [s] and ``ramp_time`` [s]) and L/U [s]: the drag's mean over the run's last
+    whole period, which the oscillation averages out of, and its steady value fitted under the
+    decaying oscillation from 1 L/U after the ramp on (``startup_transient.steady_fit``)."""
     out = {}
     c = table["c_total"][sel]
     if c.size >= 2:
         first, second = np.array_split(c, 2)
         out["c_pressure_halves"] = [float(first.mean()), float(second.mean())]
         out["c_pressure_halves_differ"] = float(abs(first.mean() - second.mean()) / abs(c.mean()))
+        out["c_pressure_range"] = float((c.max() - c.min()) / abs(c.mean()))
+    t = table["time"]
+    period = transient["period"] if transient else None
+    if period and t.size and t[-1] - t[0] >= period:
+        last = t >= t[-1] - period - 1e-12
+        tl, cl = t[last], table["c_total"][last]  # the trapezoidal mean: outputs need not be even
+        out["c_pressure_last_period"] = float(np.sum(0.5 * (cl[1:] + cl[:-1]) * np.diff(tl)) / (tl[-1] - tl[0]))
+        out["last_period_window"] = [float(tl[0]), float(tl[-1])]
+        after = t >= transient["ramp_time"] + (l_over_u or 0.0) - 1e-12
+        fit = steady_fit(t[after], table["c_total"][after], period)
+        if fit is not None:
+            out["c_pressure_steady_fit"] = fit
     for key in ("water_volume", "fluid_volume"):
         if key in table and sel.any():
             v = table[key][sel]
@@ -520,7 +537,8 @@ def post(run_dir, window_start: float | None = None, cuts_y=(), slab_x: float | 
         alike = _cuts_resistance(xs, cuts_y, alike, ref, hull)
         summary["resistance"]["c_w_cuts_theory"] = alike.get("c_w_cuts")
         summary["resistance"]["c_w_cuts_theory_per_cut"] = alike.get("c_w_cuts_per_cut")
-        summary["steadiness"] = steadiness(table, sel)
+        summary["steadiness"] = steadiness(table, sel, ref.get("startup_transient"),
+                                           float(ref["length"]) / float(ref["U"]))
     if dim == 3:
         path, t = files[-1]
         load_snapshot(model, path, t)

@@ -44,6 +44,25 @@ def cpu_name() -> str:
     return platform.processor() or "unknown CPU"
 
 
+def _transient_lines(transient: dict | None, steady: dict, l_over_u: float) -> list[str]:
+    """The start-up transient the ramp left (diagnostics.startup_transient) and the drag's mean
+    over its last whole period."""
+    if not transient:
+        return []
+    text = (f"Start-up transient: the wave that travels with the hull (group velocity U) makes the drag "
+            f"oscillate with period {transient['period'] / l_over_u:.3g} L/U; the ramp over "
+            f"{transient['ramp_time'] / l_over_u:.3g} L/U leaves {transient['excitation']:.2f} of an impulsive "
+            "start's amplitude")
+    if "c_pressure_last_period" in steady:
+        t0, t1 = steady["last_period_window"]
+        text += f". Over the last whole period (t = {t0:.3g}-{t1:.3g} s) C_T = {steady['c_pressure_last_period']:.3g}"
+    fit = steady.get("c_pressure_steady_fit")
+    if fit:
+        text += (f"; fitted under the decaying oscillation (t = {fit['window'][0]:.3g}-{fit['window'][1]:.3g} s), "
+                 f"the steady C_T is {fit['steady']:.3g}, the oscillation +-{fit['amplitude_end']:.2g} at the end")
+    return [text + ".", ""]
+
+
 def _fmt(v, digits: int = 3) -> str:
     return "-" if v is None else f"{v:.{digits}g}"
 
@@ -100,7 +119,9 @@ def write_report(run_dir, summary: dict, threads: int, ranks: int = 1) -> Path:
         f"| thin-ship theory's waves through the same cuts (the cuts' reference) | {_fmt(res.get('c_w_cuts_theory'))} |",
         "",
         *([f"Steadiness: the pressure drag over the window's two halves is {halves[0]:.3g} and {halves[1]:.3g} "
-           f"({100 * steady['c_pressure_halves_differ']:.0f} % apart).", ""] if halves else []),
+           f"({100 * steady['c_pressure_halves_differ']:.0f} % apart), its range over the window "
+           f"{100 * steady['c_pressure_range']:.0f} % of the mean.", ""] if halves else []),
+        *_transient_lines(ref.get("startup_transient"), steady, length / speed),
         "The SPH walls are free-slip: the pressure drag is wave resistance plus the wake's pressure",
         "drag, no friction. The cuts measure the energy the waves carry away (Eggers/Sharma);",
         "directions up to the grid's resolution are counted.",

@@ -20,6 +20,7 @@ from shipsph.cases.channel import Channel, relaxation_length, stream_model, stre
 from shipsph.cases.common import G, RHO0, case_layers, lattice_unit, whole
 from shipsph.cases.hulls import HullShape, hull_probes, placed_hull, scaled_hull
 from shipsph.config import Config, NumericsConfig, RunConfig, StartupConfig, spec
+from shipsph.diagnostics.startup_transient import critical_wave, ramp_excitation
 from shipsph.geometry import particulars
 from shipsph.simulation import Simulation
 
@@ -31,7 +32,7 @@ class TowingGeometry(HullShape):
     upstream: float = spec(0.5, "inflow ahead of the bow", "L", ge=0.25)
     downstream: float = spec(1.0, "outflow behind the stern", "L", gt=0.0)
     half_width: float = spec(0.5, "tank half width (side wall at y = half_width, symmetry plane at y = 0)", "L", gt=0.0)
-    ramp_time: float = spec(0.5, "stream ramped from rest over this time", "L/U", ge=0.0)
+    ramp_time: float = spec(0.5, "stream ramped from rest over this time; the drag's start-up oscillation (the critical wave that travels with the hull, period ~3 L/U at Fr 0.3 in a 0.3 L deep tank) keeps 0.92 of an impulsive start's amplitude after 0.5 L/U, 0.47 after 2, 0.20 after 4.5 (the report quotes it; diagnostics.startup_transient)", "L/U", ge=0.0)
     draft_over_dx: int = spec(4, "resolution T/dx", ge=2)
     inflow_relaxation: float = spec(0.2, "length of the inflow relaxation zone (vertical velocity damped, numerics.inflow_relaxation_rate; 0: none); at most the region upstream of the bow", "L", ge=0.0)
     layered: bool = spec(False, "multi-resolution at constant h (METHOD 6, seed Ship3): particles 1.5x coarser below geometry.interface_depth; the tank's lengths are rounded to whole 3 dx")
@@ -52,7 +53,8 @@ def build_towing(cfg: Config) -> Simulation:
     half = whole(g.half_width * L, lattice_unit(dx, layers))
     hull = placed_hull(scaled, T, H, x_centre, [0.0, -half, 0.0], [length, half, np.inf], dx)
     wall_height = max(float(hull.bounds[1][2]), H + 0.25 * L)
-    ch = Channel(3, dx, H, length, 0.0, half, wall_height, True, U, g.ramp_time * L / U,
+    ramp_time = g.ramp_time * L / U
+    ch = Channel(3, dx, H, length, 0.0, half, wall_height, True, U, ramp_time,
                  relaxation=relaxation_length(g.inflow_relaxation, g.upstream, L, "L", "bow"), layers=layers)
     model = stream_model(cfg, ch, body=hull)
     p = particulars(hull, T, baseline=H - T)
@@ -64,10 +66,20 @@ def build_towing(cfg: Config) -> Simulation:
     x_fp = float(hull.bounds[0][0])
     reference = {"z_still": H, "U": U, "x_fp": x_fp, "length": L, "wetted_surface_half": wetted,
                  "displaced_volume_half": 0.5 * p.volume, "cuts_y": [0.12 * L, 0.18 * L, 0.24 * L],
-                 "transverse_wavelength": 2 * math.pi * U**2 / G, "froude": g.froude, "hull_notes": list(scaled.notes)}
+                 "transverse_wavelength": 2 * math.pi * U**2 / G, "froude": g.froude, "hull_notes": list(scaled.notes),
+                 "startup_transient": _transient(U, H, ramp_time)}
     sim = Simulation(model, cfg, probes, reference=reference)
     sim.hull, sim.hull_notes = hull, scaled.notes
     return sim
+
+
+def _transient(speed: float, depth: float, ramp_time: float) -> dict | None:
+    """The start-up transient this tank and ramp leave in the drag (None above sqrt(g d))."""
+    wave = critical_wave(speed, depth, G)
+    if wave is None:
+        return None
+    return {"period": wave.period, "wavenumber": wave.wavenumber, "ramp_time": ramp_time,
+            "excitation": ramp_excitation(wave, ramp_time)}
 
 
 def _defaults() -> Config:
