@@ -91,6 +91,15 @@ def test_towed_wigley_starts_smoothly_without_leaks(tmp_path):
     assert transient["ramp_time"] == pytest.approx(g.ramp_time * g.length / stream.speed)
     assert 0.0 < transient["excitation"] < 1.0 and transient["period"] > 0.0
     assert f"period {transient['period'] * stream.speed / g.length:.3g} L/U" in report
+    # `shipsph post` over another window rewrites the report with it, and the run's cost context
+    status = json.loads((tmp_path / "tow" / "status.json").read_text())
+    assert status["threads"] >= 1 and status["ranks"] == 1
+    assert main(["post", str(tmp_path / "tow"), "--window", "0"]) == 0  # every snapshot
+    window = json.loads((post / "summary.json").read_text())["window"]
+    assert window[0] < summary["window"][0]
+    again = (post / "report.md").read_text()
+    assert f"time mean over t = {window[0]:.3g}-{window[1]:.3g} s" in again
+    assert f"on {status['threads']} thread(s)" in again
 
 
 def test_an_stl_hull_runs_end_to_end_with_its_report(tmp_path):

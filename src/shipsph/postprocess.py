@@ -537,7 +537,8 @@ def post(run_dir, window_start: float | None = None, cuts_y=(), slab_x: float | 
         alike = _cuts_resistance(xs, cuts_y, alike, ref, hull)
         summary["resistance"]["c_w_cuts_theory"] = alike.get("c_w_cuts")
         summary["resistance"]["c_w_cuts_theory_per_cut"] = alike.get("c_w_cuts_per_cut")
-        summary["steadiness"] = steadiness(table, sel, ref.get("startup_transient"),
+        summary["startup_transient"] = ref.get("startup_transient")  # the rebuilt case's, for runs made before it
+        summary["steadiness"] = steadiness(table, sel, summary["startup_transient"],
                                            float(ref["length"]) / float(ref["U"]))
     if dim == 3:
         path, t = files[-1]

@@ -44,6 +44,13 @@ def cpu_name() -> str:
     return platform.processor() or "unknown CPU"
 
 
+def _cost(status: dict, threads: int | None, ranks: int) -> str:
+    """The run's wall time and what it ran on (threads None: a run from before status.json
+    recorded them); a resumed run's clock starts at its resume."""
+    on = f"{threads} thread(s)" if threads else "threads not recorded"
+    return f"{float(status['wall_seconds']):.0f} s wall on {on}{f' x {ranks} ranks' if ranks > 1 else ''}"
+
+
 def _transient_lines(transient: dict | None, steady: dict, l_over_u: float) -> list[str]:
     """The start-up transient the ramp left (diagnostics.startup_transient) and the drag's mean
     over its last whole period."""
@@ -67,7 +74,7 @@ def _fmt(v, digits: int = 3) -> str:
     return "-" if v is None else f"{v:.{digits}g}"
 
 
-def write_report(run_dir, summary: dict, threads: int, ranks: int = 1) -> Path:
+def write_report(run_dir, summary: dict, threads: int | None, ranks: int = 1) -> Path:
     """Write RUN_DIR/post/report.md from the run folder and ``post``'s ``summary``; returns its path."""
     run_dir = Path(run_dir)
     cfg = load_config(str(run_dir / "case.toml"))
@@ -106,7 +113,7 @@ def write_report(run_dir, summary: dict, threads: int, ranks: int = 1) -> Path:
         f"{status.get('n_particles', '-')} at the end |",
         f"| simulated | {float(status['time']):.4g} s = {float(status['time']) * speed / length:.3g} L/U, "
         f"{status['step']} steps |",
-        f"| cost | {float(status['wall_seconds']):.0f} s wall on {threads} thread(s){f' x {ranks} ranks' if ranks > 1 else ''}, "
+        f"| cost | {_cost(status, threads, ranks)}, "
         f"{cpu_name()} |",
         "",
         f"## Resistance, time mean over t = {summary['window'][0]:.3g}-{summary['window'][1]:.3g} s",
@@ -121,7 +128,7 @@ def write_report(run_dir, summary: dict, threads: int, ranks: int = 1) -> Path:
         *([f"Steadiness: the pressure drag over the window's two halves is {halves[0]:.3g} and {halves[1]:.3g} "
            f"({100 * steady['c_pressure_halves_differ']:.0f} % apart), its range over the window "
            f"{100 * steady['c_pressure_range']:.0f} % of the mean.", ""] if halves else []),
-        *_transient_lines(ref.get("startup_transient"), steady, length / speed),
+        *_transient_lines(summary.get("startup_transient"), steady, length / speed),
         "The SPH walls are free-slip: the pressure drag is wave resistance plus the wake's pressure",
         "drag, no friction. The cuts measure the energy the waves carry away (Eggers/Sharma);",
         "directions up to the grid's resolution are counted.",
@@ -162,7 +169,7 @@ BREAKING_FILES = (
 )
 
 
-def write_breaking_report(run_dir, summary: dict, threads: int, ranks: int = 1) -> Path:
+def write_breaking_report(run_dir, summary: dict, threads: int | None, ranks: int = 1) -> Path:
     """RUN_DIR/post/report.md of a breaking case (flare2dt, bow2dt, flare3d): the case, its
     resolution and cost, whether and where the bow wave overturned, the plunging jet against the
     seed's 0.5 H and against the resolution rule dx < H_pj/20 (seed eq. 12), the checks."""
@@ -198,7 +205,7 @@ def write_breaking_report(run_dir, summary: dict, threads: int, ranks: int = 1) 
         f"| particles | {int(table['n_particles'][0]) if 'n_particles' in table else '-'} at the start, "
         f"{status.get('n_particles', '-')} at the end |",
         f"| simulated | {t:.4g} s = {t / tu:.3g} sqrt(H/g), {status['step']} steps |",
-        f"| cost | {float(status['wall_seconds']):.0f} s wall on {threads} thread(s){f' x {ranks} ranks' if ranks > 1 else ''}, "
+        f"| cost | {_cost(status, threads, ranks)}, "
         f"{cpu_name()} |",
         "",
         "## Breaking",

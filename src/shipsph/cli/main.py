@@ -121,10 +121,19 @@ def _warm_up_compilation(comm) -> None:
 def _post(args) -> int:
     from shipsph.postprocess import post
 
-    summary = post(Path(args.run_dir), window_start=args.window, cuts_y=args.cut_y, slab_x=args.slab_x,
+    run_dir = Path(args.run_dir)
+    summary = post(run_dir, window_start=args.window, cuts_y=args.cut_y, slab_x=args.slab_x,
                    window_end=args.window_end, surface=args.surface)
     print(json.dumps(summary, indent=1, default=float))
-    print(f"figures and waves.npz in {Path(args.run_dir) / 'post'}", file=sys.stderr)
+    print(f"figures and waves.npz in {run_dir / 'post'}", file=sys.stderr)
+    kind = "ship" if "resistance" in summary else "breaking" if "overturning" in summary else None
+    if kind and (run_dir / "status.json").is_file():  # the report follows the new window, not the run's
+        from shipsph.report import write_breaking_report, write_report
+
+        status = json.loads((run_dir / "status.json").read_text())
+        write = write_report if kind == "ship" else write_breaking_report
+        path = write(run_dir, summary, threads=status.get("threads"), ranks=int(status.get("ranks") or 1))
+        print(f"report: {path}", file=sys.stderr)
     return 0
 
 

@@ -2,7 +2,8 @@
 
 ``status.json`` is rewritten atomically at every output, at the end and on failure or
 interruption, so a script (or a person over ssh) can read where a run is without parsing
-logs: state, simulated time, step, steps per second, estimated time left, the newest
+logs: state, simulated time, step, steps per second, estimated time left, the wall time of
+this process (a resumed run counts from its resume) on its threads and ranks, the newest
 checkpoint and the last diagnostics row.
 """
 
@@ -21,8 +22,11 @@ LOG_EVERY_S = 10.0  # minimum wall time between log rows when not on a terminal
 
 
 class Monitor:
-    def __init__(self, name: str, out: Path | None, progress: bool, t_end: float, model):
+    def __init__(self, name: str, out: Path | None, progress: bool, t_end: float, model, ranks: int = 1):
+        from shipsph.backend import get_threads
+
         self.name, self.out, self.t_end, self.model = name, out, t_end, model
+        self.threads, self.ranks = int(get_threads()), int(ranks)  # the cost's context, for a later report
         self.t_start_sim = model.time
         self.step_start = model.step_count
         self.wall0 = _time.perf_counter()
@@ -80,7 +84,7 @@ class Monitor:
             "started": self.started, "updated": _time.strftime("%Y-%m-%dT%H:%M:%S%z"),
             "time": m.time, "t_end": self.t_end, "step": m.step_count, "n_particles": m.store.n,
             "steps_per_second": sps, "eta_seconds": None if math.isnan(eta) else eta,
-            "wall_seconds": _time.perf_counter() - self.wall0,
+            "wall_seconds": _time.perf_counter() - self.wall0, "threads": self.threads, "ranks": self.ranks,
             "checkpoint": str(checkpoint) if checkpoint else None,
             "last_row": {k: (v if isinstance(v, (int, str)) or math.isfinite(v) else None)
                          for k, v in self._last_row.items()},

@@ -181,7 +181,7 @@ class _Loop:
         self.checkpoints = writers.Checkpoints(sim.config, out / "checkpoints" if out is not None else None)
         self.checkpoint_steps = Steps(rc.checkpoint_every)
         self.checkpoint_clock = WallClock(rc.checkpoint_interval, sim.comm)
-        self.monitor = Monitor(sim.name, out if root else None, rc.progress and root, rc.t_end, self.m)
+        self.monitor = Monitor(sim.name, out if root else None, rc.progress and root, rc.t_end, self.m, sim.comm.size)
         self.good = self.cut_short = None
         self.last_output_time = None
         self.ended = False
