@@ -84,6 +84,9 @@ def test_sigint_leaves_a_valid_checkpoint_and_resumes_bit_for_bit(reference, tmp
     res = subprocess.run(_cmd("--out", str(out), "--resume", "auto"), capture_output=True, text=True)
     assert res.returncode == 0, res.stderr
     same_outputs(reference, out)
+    # the resumed process's wall time is for its own steps: status.json says from which one
+    st = json.loads((out / "status.json").read_text())
+    assert st["first_step"] == attrs["step"] > 0 and st["threads"] >= 1 and st["ranks"] == 1
 
 
 def test_checkpoint_is_independent_of_particle_order(tmp_path):

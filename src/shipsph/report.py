@@ -48,7 +48,9 @@ def _cost(status: dict, threads: int | None, ranks: int) -> str:
     """The run's wall time and what it ran on (threads None: a run from before status.json
     recorded them); a resumed run's clock starts at its resume."""
     on = f"{threads} thread(s)" if threads else "threads not recorded"
-    return f"{float(status['wall_seconds']):.0f} s wall on {on}{f' x {ranks} ranks' if ranks > 1 else ''}"
+    first = int(status.get("first_step") or 0)
+    part = f" for steps {first}-{status['step']} (resumed: the earlier steps' time is not counted)" if first else ""
+    return f"{float(status['wall_seconds']):.0f} s wall{part} on {on}{f' x {ranks} ranks' if ranks > 1 else ''}"
 
 
 def _transient_lines(transient: dict | None, steady: dict, l_over_u: float) -> list[str]:

@@ -3,7 +3,8 @@
 ``status.json`` is rewritten atomically at every output, at the end and on failure or
 interruption, so a script (or a person over ssh) can read where a run is without parsing
 logs: state, simulated time, step, steps per second, estimated time left, the wall time of
-this process (a resumed run counts from its resume) on its threads and ranks, the newest
+this process from its ``first_step`` on (0, or the step a resumed run started from) on its
+threads and ranks, the newest
 checkpoint and the last diagnostics row.
 """
 
@@ -84,7 +85,8 @@ class Monitor:
             "started": self.started, "updated": _time.strftime("%Y-%m-%dT%H:%M:%S%z"),
             "time": m.time, "t_end": self.t_end, "step": m.step_count, "n_particles": m.store.n,
             "steps_per_second": sps, "eta_seconds": None if math.isnan(eta) else eta,
-            "wall_seconds": _time.perf_counter() - self.wall0, "threads": self.threads, "ranks": self.ranks,
+            "wall_seconds": _time.perf_counter() - self.wall0, "first_step": self.step_start,
+            "threads": self.threads, "ranks": self.ranks,
             "checkpoint": str(checkpoint) if checkpoint else None,
             "last_row": {k: (v if isinstance(v, (int, str)) or math.isfinite(v) else None)
                          for k, v in self._last_row.items()},
