@@ -1,0 +1,55 @@
+"""The walls' impedance term (rho c0 (u_i - u_k).n_k of seed eq. 10) as a force on the walls.
+
+    python validation/wall_impedance_force.py RUN [--checkpoint INDEX]
+
+From RUN's newest checkpoint: the wall terms of grad p with zero pressure and no gravity leave only
+the impedance part; F = sum_i V_i grad p_i is the force the water exerts on the walls through it
+(x: the drag it feels), with its x-distribution along the hull (0.1 L bins from 0.05 L ahead of
+the bow), beside the hull's Shepard pressure force. The branch experiment/wall-impedance-mean-normal
+adds the mean-normal form to this comparison (validation/README.md, session 21).
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+import numpy as np
+
+from shipsph.boundaries import add_wall_terms
+from shipsph.cases.registry import build
+from shipsph.io.checkpoint import read_checkpoint
+from shipsph.physics.params import pack_params
+from shipsph.simulation.restart import restore_model
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("run", type=Path)
+    ap.add_argument("--checkpoint", type=int, default=-1)
+    args = ap.parse_args(argv)
+    ck = sorted((args.run / "checkpoints").glob("*.h5"))[args.checkpoint]
+    sim = build(str(args.run / "case.toml"))
+    m = sim.model
+    arrays, attrs = read_checkpoint(ck)
+    restore_model(m, arrays, attrs, str(ck))
+    pressure = m.body_forces("pressure")[1]
+    m.prepare()
+    m.rates(m.time, m.state, np.empty_like(m.state))
+    n, tg, W = m.store.n, m.targets, m.walls
+    prm = pack_params(m.scheme, gravity=np.zeros(3))
+    x = m.store.data[0, tg]
+    hx = W.pos[0, W.body == 1]
+    edges = np.linspace(hx.min() - 0.05, hx.max() + 0.05, 12)
+    print(f"{args.run.name} at t = {m.time:.4g} s; hull pressure force {np.round(pressure, 4)} N")
+    drho, gp, gam = np.zeros(n), np.zeros((3, n)), np.zeros(n)
+    add_wall_terms(m.store.data, np.zeros(n), m.cells, prm, W, m.gamma_table, m.wall_options, drho, gp, gam,
+                   n=n, targets=tg, profile=getattr(m, "profile", None))
+    f = m.vol[:n][tg] * gp[:, tg]
+    bins = " ".join(f"{f[0, (x >= a) & (x < b)].sum():.3f}" for a, b in zip(edges[:-1], edges[1:]))
+    print(f"impedance force on the walls {np.round(f.sum(axis=1), 4)} N; x by 0.1 L from the bow: {bins}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
