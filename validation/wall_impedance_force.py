@@ -5,8 +5,8 @@
 From RUN's newest checkpoint: the wall terms of grad p with zero pressure and no gravity leave only
 the impedance part; F = sum_i V_i grad p_i is the force the water exerts on the walls through it
 (x: the drag it feels), with its x-distribution along the hull (0.1 L bins from 0.05 L ahead of
-the bow), beside the hull's Shepard pressure force. The branch experiment/wall-impedance-mean-normal
-adds the mean-normal form to this comparison (validation/README.md, session 21).
+the bow), beside the hull's Shepard pressure force. validation/experiments/wall_impedance_mean_normal.patch
+adds the mean-normal form this was compared with (validation/README.md, session 21).
 """
 
 from __future__ import annotations
