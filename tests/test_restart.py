@@ -246,3 +246,23 @@ def test_a_run_stopped_by_max_steps_and_resumed_gives_the_straight_run_bit_for_b
     res = subprocess.run(_cmd("--out", str(out), "--resume", "auto"), capture_output=True, text=True)
     assert res.returncode == 0 and "resumed from" in res.stderr, res.stderr
     same_outputs(reference, out)
+
+
+def test_a_runs_checkpoint_loads_back_into_its_rebuilt_case(tmp_path):
+    """postprocess.load_checkpoint: the case from the run's case.toml with the checkpoint's
+    particles and time (what the validation scripts measure wall terms on)."""
+    from shipsph import cases
+    from shipsph.config import ConfigError
+    from shipsph.postprocess import load_checkpoint
+
+    sim = cases.build("dambreak2d", ["geometry.a_over_dx=6", "run.t_end=0.02", "run.output_interval=0.01",
+                                     "run.progress=false"])
+    sim.run(tmp_path / "a")
+    again, path = load_checkpoint(tmp_path / "a")
+    assert path == list_checkpoints(tmp_path / "a" / "checkpoints")[-1]
+    assert again.model.time == sim.model.time and again.model.store.n == sim.model.store.n
+    order = np.argsort(sim.model.store.ids)
+    back = np.argsort(again.model.store.ids)
+    assert np.array_equal(sim.model.state[:, order], again.model.state[:, back])
+    with pytest.raises(ConfigError, match="no checkpoints"):
+        load_checkpoint(tmp_path)

@@ -19,10 +19,8 @@ from pathlib import Path
 import numpy as np
 
 from shipsph.boundaries import wall_pressure
-from shipsph.cases.registry import build
-from shipsph.io.checkpoint import read_checkpoint
 from shipsph.physics.params import pack_params
-from shipsph.simulation.restart import restore_model
+from shipsph.postprocess import load_checkpoint
 
 G, RHO0 = 9.81, 1000.0
 
@@ -32,11 +30,8 @@ def main(argv=None) -> int:
     ap.add_argument("run", type=Path)
     ap.add_argument("--checkpoint", type=int, default=-1)
     args = ap.parse_args(argv)
-    ck = sorted((args.run / "checkpoints").glob("*.h5"))[args.checkpoint]
-    sim = build(str(args.run / "case.toml"))
+    sim, ck = load_checkpoint(args.run, args.checkpoint)
     m = sim.model
-    arrays, attrs = read_checkpoint(ck)
-    restore_model(m, arrays, attrs, str(ck))
     ref = json.loads((args.run / "reference.json").read_text())
     H, U, T = float(ref["z_still"]), float(ref["U"]), sim.config.geometry.draft
     m.prepare()

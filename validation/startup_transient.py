@@ -20,7 +20,7 @@ from pathlib import Path
 import numpy as np
 
 from shipsph.cases.registry import load_config
-from shipsph.cases.towing import _transient
+from shipsph.cases.towing import transient_reference
 from shipsph.diagnostics.startup_transient import steady_fit
 from shipsph.postprocess import read_table
 
@@ -43,7 +43,7 @@ def measure(run: Path) -> dict:
     ref = json.loads((run / "reference.json").read_text())  # the tank as built: its depth in whole dx
     length, speed, depth = float(ref["length"]), float(ref["U"]), float(ref["z_still"])
     l_over_u = length / speed
-    transient = _transient(speed, depth, g.ramp_time * l_over_u)
+    transient = transient_reference(speed, depth, g.ramp_time * l_over_u)
     table = read_table(run / "diagnostics.csv")
     t, c = table["time"], table["c_total"]
     after = t >= transient["ramp_time"] + l_over_u - 1e-12

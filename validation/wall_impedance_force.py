@@ -17,10 +17,8 @@ from pathlib import Path
 import numpy as np
 
 from shipsph.boundaries import add_wall_terms
-from shipsph.cases.registry import build
-from shipsph.io.checkpoint import read_checkpoint
 from shipsph.physics.params import pack_params
-from shipsph.simulation.restart import restore_model
+from shipsph.postprocess import load_checkpoint
 
 
 def main(argv=None) -> int:
@@ -28,11 +26,8 @@ def main(argv=None) -> int:
     ap.add_argument("run", type=Path)
     ap.add_argument("--checkpoint", type=int, default=-1)
     args = ap.parse_args(argv)
-    ck = sorted((args.run / "checkpoints").glob("*.h5"))[args.checkpoint]
-    sim = build(str(args.run / "case.toml"))
+    sim, ck = load_checkpoint(args.run, args.checkpoint)
     m = sim.model
-    arrays, attrs = read_checkpoint(ck)
-    restore_model(m, arrays, attrs, str(ck))
     pressure = m.body_forces("pressure")[1]
     m.prepare()
     m.rates(m.time, m.state, np.empty_like(m.state))

@@ -91,6 +91,24 @@ def load_snapshot(model, path: Path, time: float) -> tuple[dict, np.ndarray]:
     return data, np.concatenate(rows) if rows else np.zeros(0, dtype=np.int64)
 
 
+def load_checkpoint(run_dir, index: int = -1):
+    """The run's case rebuilt from its case.toml with the state of one of its checkpoints
+    (``index`` into them, oldest first; -1: the newest): (Simulation, checkpoint path), for
+    measures the snapshots do not hold (wall pressures, the wall terms)."""
+    from shipsph.io.checkpoint import read_checkpoint
+    from shipsph.simulation.restart import restore_model
+
+    run_dir = Path(run_dir)
+    found = sorted((run_dir / "checkpoints").glob("checkpoint_*.h5"))
+    if not found:
+        raise ConfigError(f"{run_dir}: no checkpoints/checkpoint_*.h5 to load.")
+    path = found[index]
+    sim = build(str(run_dir / "case.toml"))
+    arrays, attrs = read_checkpoint(path)
+    restore_model(sim.model, arrays, attrs, str(path))
+    return sim, path
+
+
 def read_table(path: Path) -> dict[str, np.ndarray]:
     with path.open() as fh:
         rows = list(csv.DictReader(fh))

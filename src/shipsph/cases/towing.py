@@ -67,13 +67,13 @@ def build_towing(cfg: Config) -> Simulation:
     reference = {"z_still": H, "U": U, "x_fp": x_fp, "length": L, "wetted_surface_half": wetted,
                  "displaced_volume_half": 0.5 * p.volume, "cuts_y": [0.12 * L, 0.18 * L, 0.24 * L],
                  "transverse_wavelength": 2 * math.pi * U**2 / G, "froude": g.froude, "hull_notes": list(scaled.notes),
-                 "startup_transient": _transient(U, H, ramp_time)}
+                 "startup_transient": transient_reference(U, H, ramp_time)}
     sim = Simulation(model, cfg, probes, reference=reference)
     sim.hull, sim.hull_notes = hull, scaled.notes
     return sim
 
 
-def _transient(speed: float, depth: float, ramp_time: float) -> dict | None:
+def transient_reference(speed: float, depth: float, ramp_time: float) -> dict | None:
     """The start-up transient this tank and ramp leave in the drag (None above sqrt(g d))."""
     wave = critical_wave(speed, depth, G)
     if wave is None:
