@@ -178,3 +178,6 @@ def test_steadiness_averages_out_the_start_up_transient():
     assert fit["steady"] == pytest.approx(0.005, rel=1e-6)
     assert abs(np.mean(c[sel]) - 0.005) > 0.1 * 0.005  # what the last L/U alone reads
     assert "c_pressure_steady_fit" not in steadiness(table, sel, {"period": period, "ramp_time": 3.0}, l_over_u)
+    short = t <= 3.2 + 1e-12  # 3 L/U: its last period would start at 0.03 s, in the start-up
+    s = steadiness({"time": t[short], "c_total": c[short]}, sel[short], {"period": period, "ramp_time": ramp}, l_over_u)
+    assert "c_pressure_last_period" not in s and "c_pressure_steady_fit" not in s

@@ -385,8 +385,9 @@ def steadiness(table: dict, sel: np.ndarray, transient: dict | None = None, l_ov
     from its window mean (``water_volume``, counted continuously; ``fluid_volume``, the
     particles' count, beside it). With the start-up transient (the towing case's reference:
     its ``period`` [s] and ``ramp_time`` [s]) and L/U [s]: the drag's mean over the run's last
-    whole period, which the oscillation averages out of, and its steady value fitted under the
-    decaying oscillation from 1 L/U after the ramp on (``startup_transient.steady_fit``)."""
+    whole period, which the oscillation averages out of (when that period starts after the ramp
+    and after 1.5 L/U), and its steady value fitted under the decaying oscillation from 1 L/U
+    after the ramp on (``startup_transient.steady_fit``)."""
     out = {}
     c = table["c_total"][sel]
     if c.size >= 2:
@@ -396,7 +397,9 @@ def steadiness(table: dict, sel: np.ndarray, transient: dict | None = None, l_ov
         out["c_pressure_range"] = float((c.max() - c.min()) / abs(c.mean()))
     t = table["time"]
     period = transient["period"] if transient else None
-    if period and t.size and t[-1] - t[0] >= period:
+    # the last period must lie after the ramp and the first peak of the drag (about 1 L/U after an
+    # impulsive start): a short run's last period would average the start-up in
+    if period and t.size and t[-1] - period >= max(transient["ramp_time"], 1.5 * (l_over_u or 0.0)):
         last = t >= t[-1] - period - 1e-12
         tl, cl = t[last], table["c_total"][last]  # the trapezoidal mean: outputs need not be even
         out["c_pressure_last_period"] = float(np.sum(0.5 * (cl[1:] + cl[:-1]) * np.diff(tl)) / (tl[-1] - tl[0]))
