@@ -61,6 +61,7 @@ def test_steady_fit_recovers_the_mean_under_a_decaying_oscillation():
     assert fit["steady"] == pytest.approx(0.005, rel=0.01)
     assert fit["amplitude_end"] == pytest.approx(0.004 / math.sqrt(5.3), rel=0.02)
     assert fit["rms_residual"] < 2e-5
+    assert fit["cos_sin"] == pytest.approx([0.004 * math.cos(1.0), -0.004 * math.sin(1.0)], rel=0.02)
     # the plain mean over the same samples is off by the oscillation's unfinished cycle
     assert abs(np.mean(c) - 0.005) > 10 * abs(fit["steady"] - 0.005)
     assert steady_fit(t[t < 1.6 + 0.9 * period], c[t < 1.6 + 0.9 * period], period) is None

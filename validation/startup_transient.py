@@ -89,12 +89,9 @@ def main(argv=None) -> int:
             if fit:
                 ts = np.linspace(fit["window"][0], fit["window"][1], 400)
                 ax.axhline(fit["steady"], color=line.get_color(), lw=0.8, ls=":")
-                t_sel = table["time"][(table["time"] >= fit["window"][0] - 1e-12)]
-                c_sel = table["c_total"][(table["time"] >= fit["window"][0] - 1e-12)]
                 w = 2 * math.pi / r["period_theory_s"]
-                basis = np.stack([np.ones_like(t_sel), np.cos(w * t_sel) / np.sqrt(t_sel), np.sin(w * t_sel) / np.sqrt(t_sel)], 1)
-                coef, *_ = np.linalg.lstsq(basis, c_sel, rcond=None)
-                model = coef[0] + (coef[1] * np.cos(w * ts) + coef[2] * np.sin(w * ts)) / np.sqrt(ts)
+                a, b = fit["cos_sin"]
+                model = fit["steady"] + (a * np.cos(w * ts) + b * np.sin(w * ts)) / np.sqrt(ts)
                 ax.plot(ts, model, color=line.get_color(), lw=0.8, ls="--")
         ax.set_xlabel("t [s]")
         ax.set_ylabel("C_T (pressure)")

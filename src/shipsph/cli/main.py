@@ -126,14 +126,10 @@ def _post(args) -> int:
                    window_end=args.window_end, surface=args.surface)
     print(json.dumps(summary, indent=1, default=float))
     print(f"figures and waves.npz in {run_dir / 'post'}", file=sys.stderr)
-    kind = "ship" if "resistance" in summary else "breaking" if "overturning" in summary else None
-    if kind and (run_dir / "status.json").is_file():  # the report follows the new window, not the run's
-        from shipsph.report import write_breaking_report, write_report
-
+    ship = "resistance" in summary
+    if (ship or "overturning" in summary) and (run_dir / "status.json").is_file():  # the report follows the new window
         status = json.loads((run_dir / "status.json").read_text())
-        write = write_report if kind == "ship" else write_breaking_report
-        path = write(run_dir, summary, threads=status.get("threads"), ranks=int(status.get("ranks") or 1))
-        print(f"report: {path}", file=sys.stderr)
+        _write_report(run_dir, summary, ship, status.get("threads"), int(status.get("ranks") or 1))
     return 0
 
 
@@ -195,18 +191,22 @@ def _report(out: Path, ranks: int, ship: bool = True) -> None:
     ``shipsph post`` makes, and report.md."""
     from shipsph.backend import get_threads
     from shipsph.postprocess import post
+
+    what = "wave field, cuts, hull profile, resistance" if ship else "the breaking measures, figures"
+    print(f"post-processing: {what} ...", file=sys.stderr)
+    _write_report(out, post(out), ship, get_threads(), ranks)
+
+
+def _write_report(out: Path, summary: dict, ship: bool, threads: int | None, ranks: int) -> None:
+    """report.md from ``post``'s summary (a ship's or a breaking case's), and its headline."""
     from shipsph.report import write_breaking_report, write_report
 
     if not ship:
-        print("post-processing: the breaking measures, figures ...", file=sys.stderr)
-        summary = post(out)
-        path = write_breaking_report(out, summary, threads=get_threads(), ranks=ranks)
+        path = write_breaking_report(out, summary, threads=threads, ranks=ranks)
         print(f"report: {path} (overturning {summary.get('overturning')}, H_pj / H "
               f"{summary.get('plunging_jet_height_over_H', float('nan')):.3g})", file=sys.stderr)
         return
-    print("post-processing: wave field, cuts, hull profile, resistance ...", file=sys.stderr)
-    summary = post(out)
-    path = write_report(out, summary, threads=get_threads(), ranks=ranks)
+    path = write_report(out, summary, threads=threads, ranks=ranks)
     res = summary.get("resistance", {})
     print(f"report: {path} (C_T {res.get('c_pressure_mean', float('nan')):.3g}, C_w from the cuts "
           f"{res.get('c_w_cuts') or float('nan'):.3g}, Michell {res.get('c_w_michell', float('nan')):.3g})", file=sys.stderr)

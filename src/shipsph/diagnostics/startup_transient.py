@@ -114,7 +114,7 @@ def ramp_excitation(wave: CriticalWave, ramp_time: float, samples: int = 4000) -
 def steady_fit(t: np.ndarray, c: np.ndarray, period: float) -> dict | None:
     """The steady value under a decaying start-up oscillation of known ``period`` [s]: the
     least-squares fit c(t) = C + t^-1/2 (a cos w t + b sin w t), w = 2 pi / period, over the
-    samples (t [s], c). Returns C (``steady``), the oscillation's amplitude at the last sample
+    samples (t [s], c). Returns C (``steady``), (a, b) (``cos_sin``), the oscillation's amplitude at the last sample
     (``amplitude_end``) and the RMS residual; None with less than one period of samples, which
     cannot tell the mean from the oscillation. The t^-1/2 decay is the critical wave's across the
     tank; on the Wigley runs of validation/README.md decays t^0 and t^-1 move C by < 3 %."""
@@ -125,5 +125,6 @@ def steady_fit(t: np.ndarray, c: np.ndarray, period: float) -> dict | None:
     decay = t ** -0.5
     basis = np.stack([np.ones_like(t), decay * np.cos(w * t), decay * np.sin(w * t)], axis=1)
     coef, *_ = np.linalg.lstsq(basis, c, rcond=None)
-    return {"steady": float(coef[0]), "amplitude_end": float(math.hypot(coef[1], coef[2]) * decay[-1]),
+    return {"steady": float(coef[0]), "cos_sin": [float(coef[1]), float(coef[2])],
+            "amplitude_end": float(math.hypot(coef[1], coef[2]) * decay[-1]),
             "rms_residual": float(np.sqrt(np.mean((basis @ coef - c) ** 2))), "window": [float(t[0]), float(t[-1])]}
