@@ -23,7 +23,7 @@ run: venv
 WORKERS := -n auto --maxprocesses 4 --dist worksteal
 
 test: venv
-	$(BIN)/python -m pytest -m "not slow" -q $(WORKERS)
+	$(BIN)/python -m pytest -m "not slow" -q --durations=25 $(WORKERS)
 
 test-all: venv
 	$(BIN)/python -m pytest -q $(WORKERS)

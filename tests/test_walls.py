@@ -198,3 +198,131 @@ def test_the_penetration_count_reads_the_nearest_face_not_an_overhang():
         d_top = -point[2]  # depth below the top's plane: within the support, behind that plane
         assert 0 < d_top < k.radius
         assert count_inside_walls(data, cell, grid, walls, k.radius) == expected
+
+
+def test_spectral_filter_keeps_the_strong_eigendirections():
+    """sym3_spectral_filter against numpy's eigendecomposition, and exact on a rank-one tensor
+    (one flat wall, or a thin plate's two faces)."""
+    from shipsph.physics.linalg import sym3_spectral_filter
+
+    rng = np.random.default_rng(7)
+    r0, r1 = 0.02, 0.1
+    for trial in range(60):
+        b = rng.normal(size=(3, 3)) * rng.random(3)  # columns of different strength
+        a = b @ b.T
+        v = rng.normal(size=3)
+        lam, e = np.linalg.eigh(a)
+        x = np.clip((lam / lam.max() - r0) / (r1 - r0), 0, 1)
+        expected = e @ (x * x * (3 - 2 * x) * (e.T @ v))
+        got = sym3_spectral_filter(a[0, 0], a[0, 1], a[0, 2], a[1, 1], a[1, 2], a[2, 2], *v, r0, r1)
+        np.testing.assert_allclose(got, expected, atol=1e-12 * np.abs(v).max())
+    n = np.array([0.2, -0.97, 0.1])
+    a = 3.0 * np.outer(n, n)
+    v = a @ np.array([1.0, 2.0, -3.0])
+    got = sym3_spectral_filter(a[0, 0], a[0, 1], a[0, 2], a[1, 1], a[1, 2], a[2, 2], *v, r0, r1)
+    np.testing.assert_allclose(got, v, atol=1e-14 * np.abs(v).max())
+
+
+def _cylinder_impedance(velocity, filtered: bool, radius: float = 0.6):
+    """grad p's wall part on one particle dx/2 outside a 2D cylinder of ``radius`` (its top),
+    moving with ``velocity`` (u, w), no pressure, no gravity: the impedance term alone."""
+    from shipsph.boundaries import IMPEDANCE_FILTER, WallOptions, add_wall_terms, body_forces
+    from shipsph.boundaries.normal_flux import GammaTable
+    from shipsph.neighbours import CellGrid, build_cell_list
+    from shipsph.physics import SchemeParams, pack_params
+
+    k = make_kernel("gaussian", 1.33 * DX, 2)
+    n = 1200
+    theta = 0.5 * np.pi - 2 * np.pi * np.arange(n) / n  # clockwise in (x, z): normals into the body
+    pts = np.stack([1.0 + radius * np.cos(theta), np.zeros(n), 1.0 + radius * np.sin(theta)], axis=1)
+    walls = walls_from_mesh(SegmentMesh(pts, np.stack([np.arange(n), (np.arange(n) + 1) % n], axis=1)), DX / 2)
+    top = np.argmax(walls.pos[2])
+    assert walls.normal[2, top] == pytest.approx(-1.0, abs=1e-3)  # into the cylinder
+    grid = CellGrid.covering([0, 0, 0], [2, 0, 2], k.radius, 2)
+    walls.sort_into(grid)
+    data = np.zeros((7, 1))
+    data[0, 0], data[2, 0], data[6, 0] = 1.0, 1.0 + radius + DX / 2, 1000.0
+    data[3, 0], data[5, 0] = velocity
+    _, cells = build_cell_list(grid, data[0:3], np.zeros(1, dtype=np.int64))
+    prm = pack_params(SchemeParams(k, 1000.0, 20.0, gravity=(0, 0, 0)))
+    drho, gradp, gamma = np.zeros(1), np.zeros((3, 1)), np.zeros(1)
+    opts = WallOptions(gamma=False, impedance_filter=IMPEDANCE_FILTER if filtered else (0.0, 0.0))
+    add_wall_terms(data, np.zeros(1), cells, prm, walls, GammaTable(k), opts, drho, gradp, gamma)
+    # the momentum exchange on the body is the same sum (no gamma here), filtered alike
+    force = body_forces(data, np.zeros(1), np.ones(1), cells, prm, walls, None, np.arange(1),
+                        impedance_filter=opts.impedance_filter)
+    np.testing.assert_allclose(force.sum(axis=0), gradp[:, 0], rtol=1e-12, atol=1e-12 * np.abs(gradp).max())
+    return gradp[:, 0], drho[0]
+
+
+def test_filtered_impedance_exerts_no_friction_along_a_curved_wall():
+    """The per-element impedance rho c0 (u - u_k).n_k (seed eq. 10) reads water moving along a
+    curved wall as approaching the elements ahead and leaving those behind: -grad p / rho opposes
+    the motion. Through the normal tensor's filter (numerics.wall_impedance = "filtered") that
+    friction is gone; the approach to the wall is resisted as before, and the continuity flux
+    is the same."""
+    along, drho = _cylinder_impedance((1.0, 0.0), filtered=False)
+    assert along[0] > 0.0  # -grad p / rho < 0: against u = +x
+    along_f, drho_f = _cylinder_impedance((1.0, 0.0), filtered=True)
+    assert abs(along_f[0]) < 1e-9 * abs(along[0])
+    assert drho_f == drho
+    into, _ = _cylinder_impedance((0.0, -1.0), filtered=False)  # towards the cylinder
+    into_f, _ = _cylinder_impedance((0.0, -1.0), filtered=True)
+    assert into[2] < 0.0  # pushed back out (-grad p / rho along +z)
+    assert into_f[2] == pytest.approx(into[2], rel=1e-12)
+    assert abs(into_f[0]) < 1e-9 * abs(into_f[2])
+
+
+def test_filtered_impedance_is_the_seeds_term_on_flat_walls_and_in_corners():
+    """A tank's flat walls, their corners included (the two walls' normals are both strong
+    eigendirections): the two impedance forms give the same rates, the water moving in every
+    direction; only where a second wall is barely in reach does the filter weigh it."""
+    from shipsph import cases
+
+    rates = []
+    for mode in ("element", "filtered"):
+        sim = cases.build("hydrostatic2d", ["geometry.depth_over_dx=10", f"numerics.wall_impedance={mode}"])
+        m = sim.model
+        m.state[3:6] += 0.01 * np.random.default_rng(0).standard_normal(m.state[3:6].shape)
+        m.prepare()
+        r = np.empty_like(m.state)
+        m.rates(m.time, m.state, r)
+        rates.append(r)
+    x, z = m.state[0], m.state[2]
+    d_side = np.minimum(x - x.min(), x.max() - x)
+    one_wall = d_side > m.kernel.radius + DX
+    tight_corner = (d_side < 0.6 * DX) & (z - z.min() < 0.6 * DX)
+    assert one_wall.sum() > 50 and tight_corner.sum() == 2
+    scale = np.abs(rates[0][3:6]).max()
+    for sel in (one_wall, tight_corner):
+        np.testing.assert_allclose(rates[1][:, sel], rates[0][:, sel], rtol=0, atol=1e-11 * scale)
+    assert np.abs(rates[1] - rates[0]).max() < 0.05 * scale
+
+
+def test_filtered_impedance_keeps_the_image_velocity_on_a_thin_plates_far_face():
+    """A plate thinner than the support across a symmetry plane (a thin hull's stem): the far
+    face is wetted by the images' water, (u, -v, w). Its two faces' normals are opposite, so
+    the normal tensor has rank one and the filter changes nothing."""
+    from shipsph.boundaries import IMPEDANCE_FILTER, WallOptions, add_wall_terms
+    from shipsph.boundaries.normal_flux import GammaTable
+    from shipsph.geometry import box_mesh
+    from shipsph.neighbours import CellGrid, build_cell_list
+    from shipsph.physics import SchemeParams, pack_params
+
+    k = make_kernel("gaussian", 1.33 * DX, 3)
+    t = 0.25 * DX  # half thickness
+    walls = walls_from_mesh(box_mesh([0.2, -t, 0.2], [0.8, t, 0.8]), DX / 2)
+    grid = CellGrid.covering([0, -0.5, 0], [1, 0.5, 1], k.radius, 3)
+    walls.sort_into(grid)
+    data = np.zeros((7, 1))
+    data[0:3, 0] = 0.5, t + DX / 2, 0.5
+    data[3:7, 0] = 0.7, -0.2, 0.1, 1000.0
+    _, cells = build_cell_list(grid, data[0:3], np.zeros(1, dtype=np.int64))
+    prm = pack_params(SchemeParams(k, 1000.0, 20.0, gravity=(0, 0, 0)))
+    out = []
+    for filt in ((0.0, 0.0), IMPEDANCE_FILTER):
+        drho, gradp, gamma = np.zeros(1), np.zeros((3, 1)), np.zeros(1)
+        add_wall_terms(data, np.zeros(1), cells, prm, walls, GammaTable(k),
+                       WallOptions(gamma=False, mirror_y0=0.0, impedance_filter=filt), drho, gradp, gamma)
+        out.append(gradp[:, 0].copy())
+    np.testing.assert_allclose(out[1], out[0], rtol=0, atol=1e-10 * np.abs(out[0]).max())

@@ -12,6 +12,7 @@ adds the mean-normal form this was compared with (validation/README.md, session 
 from __future__ import annotations
 
 import argparse
+import dataclasses
 from pathlib import Path
 
 import numpy as np
@@ -25,6 +26,8 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("run", type=Path)
     ap.add_argument("--checkpoint", type=int, default=-1)
+    ap.add_argument("--filter", type=float, nargs=2, metavar=("R0", "R1"),
+                    help="the impedance through the walls' spectral filter (WallOptions.impedance_filter)")
     args = ap.parse_args(argv)
     sim, ck = load_checkpoint(args.run, args.checkpoint)
     m = sim.model
@@ -38,7 +41,10 @@ def main(argv=None) -> int:
     edges = np.linspace(hx.min() - 0.05, hx.max() + 0.05, 12)
     print(f"{args.run.name} at t = {m.time:.4g} s; hull pressure force {np.round(pressure, 4)} N")
     drho, gp, gam = np.zeros(n), np.zeros((3, n)), np.zeros(n)
-    add_wall_terms(m.store.data, np.zeros(n), m.cells, prm, W, m.gamma_table, m.wall_options, drho, gp, gam,
+    opts = m.wall_options
+    if args.filter:
+        opts = dataclasses.replace(opts, impedance_filter=tuple(args.filter))
+    add_wall_terms(m.store.data, np.zeros(n), m.cells, prm, W, m.gamma_table, opts, drho, gp, gam,
                    n=n, targets=tg, profile=getattr(m, "profile", None))
     f = m.vol[:n][tg] * gp[:, tg]
     bins = " ".join(f"{f[0, (x >= a) & (x < b)].sum():.3f}" for a, b in zip(edges[:-1], edges[1:]))

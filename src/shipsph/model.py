@@ -480,7 +480,8 @@ class Model:
                                                         self.walls, vis), self.walls, weight)
         else:  # the momentum exchange of the dynamics' own wall terms
             forces = body_forces(self.store.data, self.p[:n], self.vol[:n], self.cells, prm, self.walls,
-                                 self.wall_options.visibility, self.targets, self.wall_options.mirror_y0)
+                                 self.wall_options.visibility, self.targets, self.wall_options.mirror_y0,
+                                 self.wall_options.impedance_filter)
         self.drop_ghosts(derived=True)
         return forces
 

@@ -2,7 +2,7 @@
 
 from shipsph.boundaries.clamp import clamp_to_walls, count_inside_walls
 from shipsph.boundaries.forces import body_forces, wall_pressure, wall_pressure_forces, wall_wetness
-from shipsph.boundaries.normal_flux import WallOptions, add_wall_terms, flat_wall_gamma, gamma_at, gamma_near
+from shipsph.boundaries.normal_flux import IMPEDANCE_FILTER, WallOptions, add_wall_terms, flat_wall_gamma, gamma_at, gamma_near
 from shipsph.boundaries.motion import DeformingContour, MovingWalls, RampPath, RigidMotion, SinePath
 from shipsph.boundaries.openings import OpenBoundaries, Stream, buffer_length, fluid_volume, water_volume
 from shipsph.boundaries.symmetry import MirrorPlane
@@ -12,6 +12,7 @@ __all__ = [
     "WallElements",
     "walls_from_mesh",
     "WallOptions",
+    "IMPEDANCE_FILTER",
     "add_wall_terms",
     "gamma_at",
     "gamma_near",

@@ -28,15 +28,19 @@ import numpy as np
 from shipsph.backend import parallel, prange
 from shipsph.kernels import kernel_wf
 from shipsph.neighbours.window import cell_window
+from shipsph.physics.linalg import sym3_spectral_filter
 from shipsph.physics.params import C0, GX, GY, GZ, INV_H2, KC, KID, R2
 
 
 @parallel
-def _body_forces(targets, data, p, vol, cell, shape, prm, wpos, wn, wvel, wacc, area, body, wstart, vis, y_mirror, out):
+def _body_forces(targets, data, p, vol, cell, shape, prm, wpos, wn, wvel, wacc, area, body, wstart, vis, y_mirror,
+                 imp_r0, imp_r1, imp, out):
     kid = int(prm[KID])
     inv_h2, kc, r2max, c0 = prm[INV_H2], prm[KC], prm[R2], prm[C0]
     gxx, gyy, gzz = prm[GX], prm[GY], prm[GZ]
     nx, ny = shape[0], shape[1]
+    filtered = imp_r1 > 0.0
+    nb = out.shape[1]
     for t in prange(targets.size):
         i = targets[t]
         xi, yi, zi = data[0, i], data[1, i], data[2, i]
@@ -44,6 +48,7 @@ def _body_forces(targets, data, p, vol, cell, shape, prm, wpos, wn, wvel, wacc, 
         pi_ = p[i]
         s = vol[i]
         x0, x1, y0, y1, z0, z1 = cell_window(cell[i], shape)
+        mxx = mxy = mxz = myy = myz = mzz = 0.0
         for jz in range(z0, z1):
             for jy in range(y0, y1):
                 row = nx * (jy + ny * jz)
@@ -56,25 +61,50 @@ def _body_forces(targets, data, p, vol, cell, shape, prm, wpos, wn, wvel, wacc, 
                     w, f = kernel_wf(kid, r2, inv_h2, kc)
                     un = (ui - wvel[0, k]) * nkx + (vi - wvel[1, k]) * nky + (wi - wvel[2, k]) * nkz
                     un -= (vi + vi) * nky * (wpos[1, k] < y_mirror)  # the images' (WallOptions.mirror_y0)
-                    pk = pi_ + rhoi * c0 * un + rhoi * (
+                    pk = pi_ + rhoi * (
                         (gxx - wacc[0, k]) * rx + (gyy - wacc[1, k]) * ry + (gzz - wacc[2, k]) * rz)
-                    c = s * (pk + pi_) * w * area[k]
+                    sw = w * area[k]
                     b = body[k]
+                    if filtered:  # the impedance apart, filtered below as the dynamics filter it
+                        ci = s * rhoi * c0 * un * sw
+                        imp[t, b, 0] += ci * nkx
+                        imp[t, b, 1] += ci * nky
+                        imp[t, b, 2] += ci * nkz
+                        mxx += nkx * nkx * sw
+                        mxy += nkx * nky * sw
+                        mxz += nkx * nkz * sw
+                        myy += nky * nky * sw
+                        myz += nky * nkz * sw
+                        mzz += nkz * nkz * sw
+                    else:
+                        pk += rhoi * c0 * un
+                    c = s * (pk + pi_) * sw
                     out[t, b, 0] += c * nkx
                     out[t, b, 1] += c * nky
                     out[t, b, 2] += c * nkz
+        if filtered:
+            # the filter is linear in I: each body gets the projection of its own share
+            for b in range(nb):
+                fx, fy, fz = sym3_spectral_filter(mxx, mxy, mxz, myy, myz, mzz, imp[t, b, 0], imp[t, b, 1],
+                                                  imp[t, b, 2], imp_r0, imp_r1)
+                out[t, b, 0] += fx
+                out[t, b, 1] += fy
+                out[t, b, 2] += fz
 
 
 def body_forces(data, p, vol, cells, prm, walls, visibility: float | None, targets,
-                mirror_y0: float = -np.inf) -> np.ndarray:
+                mirror_y0: float = -np.inf, impedance_filter=(0.0, 0.0)) -> np.ndarray:
     """(n_bodies, 3) momentum-exchange force [N] on every body (body 0 is the tank), with the
-    wall pressure of the dynamics (``WallOptions.mirror_y0`` included)."""
+    wall pressure of the dynamics (``WallOptions.mirror_y0`` and ``impedance_filter``)."""
     nb = walls.n_bodies
     out = np.zeros((targets.size, nb, 3))
     if walls.n:
         vis = np.inf if visibility is None else float(visibility)
+        r0, r1 = (float(v) for v in impedance_filter)
+        imp = np.zeros_like(out) if r1 > 0.0 else np.zeros((1, nb, 3))
         _body_forces(targets, data, p, vol, cells.cell, cells.grid.shape_array, prm, walls.pos, walls.normal,
-                     walls.vel, walls.acc, walls.area, walls.body, walls.cells.start, vis, float(mirror_y0), out)
+                     walls.vel, walls.acc, walls.area, walls.body, walls.cells.start, vis, float(mirror_y0), r0, r1,
+                     imp, out)
     return out.sum(axis=0)
 
 

@@ -29,9 +29,15 @@ from shipsph.neighbours.window import cell_window, strip_range
 from shipsph.backend import device, parallel, prange, serial
 from shipsph.geometry.profile import CentrePlaneProfile, pair_block_weight
 from shipsph.kernels import Kernel, kernel_wf
+from shipsph.physics.linalg import sym3_spectral_filter
 from shipsph.physics.params import C0, DIM, GX, GY, GZ, INV_H2, KC, KID, R2
 
 MAX_SUBDIVISION_LEVEL = 5
+# The impedance filter's smoothstep (eigenvalue over the largest) of numerics.wall_impedance =
+# "filtered": the towed Wigley's hull curves in x by normals within ~0.2 of each other, which
+# gives eigenvalue ratios of a few 1e-3 to 1e-2 along x; a wall, a corner's second wall and a
+# thin plate's two faces give ratios near 1 (measured at T/dx 2, validation/README.md).
+IMPEDANCE_FILTER = (0.02, 0.1)
 _NO_PROFILE = CentrePlaneProfile.none()
 
 
@@ -44,12 +50,21 @@ class WallOptions:
     wetted by the images' water, so its wall pressure takes the normal velocity of the
     particle's image, (u_i, -v_i, w_i), not the particle's own: seen through a thin bow the
     far face would otherwise read the stream's approach to the near face, doubled, as an
-    impact (rho c0 2 U sin(theta), several rho U^2)."""
+    impact (rho c0 2 U sin(theta), several rho U^2).
+    impedance_filter: (r0, r1); r1 > 0 keeps the impedance part of grad p,
+    I_i = sum_k rho_i c0 (u_i - u_k).n_k n_k W_ik S_k, only along the strong eigendirections of
+    the walls' normal tensor M_i = sum_k n_k n_k^T W_ik S_k (weight: a smoothstep of
+    lambda / lambda_max from r0 to r1). I = M u where one velocity reads every element, so on a
+    flat wall (M of rank one), in a corner and beside a thin plate I is unchanged; along a
+    curved wall the normals' spread gives M small eigenvalues along the wall, and the part of I
+    in them is the friction of the per-element form (water moving along the wall approaches
+    the elements ahead and leaves those behind). The continuity flux keeps every element."""
 
     gamma: bool = True
     visibility: float | None = None
     gamma_min: float = 0.05
     mirror_y0: float = -math.inf
+    impedance_filter: tuple[float, float] = (0.0, 0.0)
 
 
 class GammaTable:
@@ -126,13 +141,14 @@ def _gamma_element(dim, xi, yi, zi, k, wpos, wn, area, corners, size, quad, dn, 
 @parallel
 def _wall_terms(
     targets, data, p, cell, shape, frame, prm, wpos, wn, wvel, wacc, area, corners, size, quad, wstart,
-    mass, inv_ds, omega, use_gamma, vis, gamma_min, y_mirror, drho, gradp, gamma, mask, pframe,
+    mass, inv_ds, omega, use_gamma, vis, gamma_min, y_mirror, drho, gradp, gamma, mask, pframe, imp_r0, imp_r1,
 ):
     kid = int(prm[KID])
     inv_h2, kc, r2max, c0 = prm[INV_H2], prm[KC], prm[R2], prm[C0]
     dim = int(prm[DIM])
     gxx, gyy, gzz = prm[GX], prm[GY], prm[GZ]
     nx, ny = shape[0], shape[1]
+    filtered = imp_r1 > 0.0
     for t in prange(targets.size):
         i = targets[t]
         xi, yi, zi = data[0, i], data[1, i], data[2, i]
@@ -142,6 +158,10 @@ def _wall_terms(
         divw = 0.0
         px = py = pz = 0.0
         gam = 0.0
+        # impedance_filter: the impedance's share of grad p, I = sum_k rho c0 un_k n_k w S_k, and
+        # the walls' normal tensor M = sum_k n_k n_k^T w S_k it is made of
+        ix = iy = iz = 0.0
+        mxx = mxy = mxz = myy = myz = mzz = 0.0
         for jz in range(z0, z1):
             for jy in range(y0, y1):
                 a, b = strip_range(xi, yi, zi, jy, jz, x0, x1, frame, wstart, nx, ny)
@@ -166,9 +186,22 @@ def _wall_terms(
                     image = (vi + vi) * nky
                     unp = un - image * max(hid, 1.0 * (wpos[1, k] < y_mirror))
                     un -= image * hid
-                    pk = pi_ + rhoi * c0 * unp + rhoi * (
-                        (gxx - wacc[0, k]) * rx + (gyy - wacc[1, k]) * ry + (gzz - wacc[2, k]) * rz)
                     sw = w * area[k]
+                    pk = pi_ + rhoi * (
+                        (gxx - wacc[0, k]) * rx + (gyy - wacc[1, k]) * ry + (gzz - wacc[2, k]) * rz)
+                    if filtered:
+                        si = rhoi * c0 * unp * sw
+                        ix += si * nkx
+                        iy += si * nky
+                        iz += si * nkz
+                        mxx += nkx * nkx * sw
+                        mxy += nkx * nky * sw
+                        mxz += nkx * nkz * sw
+                        myy += nky * nky * sw
+                        myz += nky * nkz * sw
+                        mzz += nkz * nkz * sw
+                    else:
+                        pk += rhoi * c0 * unp
                     divw -= un * sw
                     ps = (pk + pi_) * sw
                     px += ps * nkx
@@ -179,6 +212,11 @@ def _wall_terms(
                             dim, xi, yi, zi, k, wpos, wn, area, corners, size, quad, dn,
                             math.sqrt(r2), mass, inv_ds, omega,
                         )
+        if filtered:
+            fx, fy, fz = sym3_spectral_filter(mxx, mxy, mxz, myy, myz, mzz, ix, iy, iz, imp_r0, imp_r1)
+            px += fx
+            py += fy
+            pz += fz
         drho[i] -= rhoi * divw
         gradp[0, i] += px
         gradp[1, i] += py
@@ -205,7 +243,7 @@ def add_wall_terms(data, p, cells, prm, walls, table: GammaTable, opts: WallOpti
         targets, data, p, cells.cell, cells.grid.shape_array, cells.grid.scan_frame(math.sqrt(prm[R2]), 0.0), prm, walls.pos, walls.normal, walls.vel,
         walls.acc, walls.area, walls.corners, walls.size, walls.quad, walls.cells.start, table.mass, table.inv_ds,
         table.omega, bool(opts.gamma), vis, float(opts.gamma_min), float(opts.mirror_y0), drho, gradp, gamma,
-        pr.weight, pr.frame,
+        pr.weight, pr.frame, float(opts.impedance_filter[0]), float(opts.impedance_filter[1]),
     )
 
 

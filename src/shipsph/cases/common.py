@@ -9,7 +9,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from shipsph.backend import set_threads
-from shipsph.boundaries import WallOptions, walls_from_mesh
+from shipsph.boundaries import IMPEDANCE_FILTER, WallOptions, walls_from_mesh
 from shipsph.boundaries.packing import pack_particles
 from shipsph.config import Config, ConfigError
 from shipsph.geometry.lattice import Layers
@@ -107,7 +107,8 @@ def model_parts(cfg: Config, *, dim: int, dx: float, fluid: Fluid, tank_mesh, do
                            precision=nc.precision)
     return ModelParts(store, scheme, walls,
                       WallOptions(gamma=nc.gamma, visibility=vis,
-                                  mirror_y0=0.0 if symmetry_plane and nc.far_side_pressure == "image" else -math.inf),
+                                  mirror_y0=0.0 if symmetry_plane and nc.far_side_pressure == "image" else -math.inf,
+                                  impedance_filter=IMPEDANCE_FILTER if nc.wall_impedance == "filtered" else (0.0, 0.0)),
                       grid, options, profile, fluid.layers)
 
 

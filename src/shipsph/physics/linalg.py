@@ -57,3 +57,68 @@ def sym3_lambda_min(a11, a12, a13, a22, a23, a33):
     r = min(1.0, max(-1.0, r))
     phi = math.acos(r) / 3.0
     return q + 2.0 * p * math.cos(phi + 2.0 * math.pi / 3.0)
+
+
+@device
+def _jacobi_rotation(app, aqq, apq):
+    """Jacobi rotation (c, s, t) that zeroes a_pq (Numerical Recipes 11.1)."""
+    if apq == 0.0:
+        return 1.0, 0.0, 0.0
+    theta = (aqq - app) / (apq + apq)
+    t = 1.0 / (abs(theta) + math.sqrt(theta * theta + 1.0))
+    if theta < 0.0:
+        t = -t
+    c = 1.0 / math.sqrt(t * t + 1.0)
+    return c, t * c, t
+
+
+@device
+def sym3_spectral_filter(a00, a01, a02, a11, a12, a22, vx, vy, vz, r0, r1):
+    """sum_a s(lambda_a / lambda_max) (e_a.v) e_a for the symmetric positive semi-definite A:
+    v kept along A's strong eigendirections and dropped along its weak ones, s the smoothstep
+    from 0 at r0 to 1 at r1. Cyclic Jacobi (eight sweeps reach round-off on a 3x3); exact on a
+    rank-one A (v along its range is returned as it is, to round-off)."""
+    v00 = v11 = v22 = 1.0
+    v01 = v02 = v10 = v12 = v20 = v21 = 0.0
+    scale = abs(a00) + abs(a11) + abs(a22)
+    if scale <= 0.0:
+        return 0.0, 0.0, 0.0
+    for _ in range(8):
+        if abs(a01) + abs(a02) + abs(a12) <= 1e-15 * scale:
+            break
+        # (p, q) = (0, 1), r = 2
+        c, s, t = _jacobi_rotation(a00, a11, a01)
+        a00, a11, a01 = a00 - t * a01, a11 + t * a01, 0.0
+        a02, a12 = c * a02 - s * a12, s * a02 + c * a12
+        v00, v01 = c * v00 - s * v01, s * v00 + c * v01
+        v10, v11 = c * v10 - s * v11, s * v10 + c * v11
+        v20, v21 = c * v20 - s * v21, s * v20 + c * v21
+        # (0, 2), r = 1
+        c, s, t = _jacobi_rotation(a00, a22, a02)
+        a00, a22, a02 = a00 - t * a02, a22 + t * a02, 0.0
+        a01, a12 = c * a01 - s * a12, s * a01 + c * a12
+        v00, v02 = c * v00 - s * v02, s * v00 + c * v02
+        v10, v12 = c * v10 - s * v12, s * v10 + c * v12
+        v20, v22 = c * v20 - s * v22, s * v20 + c * v22
+        # (1, 2), r = 0
+        c, s, t = _jacobi_rotation(a11, a22, a12)
+        a11, a22, a12 = a11 - t * a12, a22 + t * a12, 0.0
+        a01, a02 = c * a01 - s * a02, s * a01 + c * a02
+        v01, v02 = c * v01 - s * v02, s * v01 + c * v02
+        v11, v12 = c * v11 - s * v12, s * v11 + c * v12
+        v21, v22 = c * v21 - s * v22, s * v21 + c * v22
+    lmax = max(a00, max(a11, a22))
+    ox = oy = oz = 0.0
+    for col in range(3):
+        if col == 0:
+            lam, ex, ey, ez = a00, v00, v10, v20
+        elif col == 1:
+            lam, ex, ey, ez = a11, v01, v11, v21
+        else:
+            lam, ex, ey, ez = a22, v02, v12, v22
+        x = min(1.0, max(0.0, (lam / lmax - r0) / (r1 - r0)))
+        w = x * x * (3.0 - 2.0 * x) * (ex * vx + ey * vy + ez * vz)
+        ox += w * ex
+        oy += w * ey
+        oz += w * ez
+    return ox, oy, oz
