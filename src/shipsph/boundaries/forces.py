@@ -61,11 +61,11 @@ def _body_forces(targets, data, p, vol, cell, shape, prm, wpos, wn, wvel, wacc, 
                     w, f = kernel_wf(kid, r2, inv_h2, kc)
                     un = (ui - wvel[0, k]) * nkx + (vi - wvel[1, k]) * nky + (wi - wvel[2, k]) * nkz
                     un -= (vi + vi) * nky * (wpos[1, k] < y_mirror)  # the images' (WallOptions.mirror_y0)
-                    pk = pi_ + rhoi * (
-                        (gxx - wacc[0, k]) * rx + (gyy - wacc[1, k]) * ry + (gzz - wacc[2, k]) * rz)
+                    hyd = rhoi * ((gxx - wacc[0, k]) * rx + (gyy - wacc[1, k]) * ry + (gzz - wacc[2, k]) * rz)
                     sw = w * area[k]
                     b = body[k]
                     if filtered:  # the impedance apart, filtered below as the dynamics filter it
+                        pk = pi_ + hyd
                         ci = s * rhoi * c0 * un * sw
                         imp[t, b, 0] += ci * nkx
                         imp[t, b, 1] += ci * nky
@@ -77,8 +77,8 @@ def _body_forces(targets, data, p, vol, cell, shape, prm, wpos, wn, wvel, wacc, 
                         myz += nky * nkz * sw
                         mzz += nkz * nkz * sw
                     else:
-                        pk += rhoi * c0 * un
-                    c = s * (pk + pi_) * sw
+                        pk = pi_ + rhoi * c0 * un + hyd
+                    c = s * (pk + pi_) * w * area[k]
                     out[t, b, 0] += c * nkx
                     out[t, b, 1] += c * nky
                     out[t, b, 2] += c * nkz

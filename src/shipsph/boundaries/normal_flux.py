@@ -187,9 +187,9 @@ def _wall_terms(
                     unp = un - image * max(hid, 1.0 * (wpos[1, k] < y_mirror))
                     un -= image * hid
                     sw = w * area[k]
-                    pk = pi_ + rhoi * (
-                        (gxx - wacc[0, k]) * rx + (gyy - wacc[1, k]) * ry + (gzz - wacc[2, k]) * rz)
+                    hyd = rhoi * ((gxx - wacc[0, k]) * rx + (gyy - wacc[1, k]) * ry + (gzz - wacc[2, k]) * rz)
                     if filtered:
+                        pk = pi_ + hyd
                         si = rhoi * c0 * unp * sw
                         ix += si * nkx
                         iy += si * nky
@@ -200,8 +200,8 @@ def _wall_terms(
                         myy += nky * nky * sw
                         myz += nky * nkz * sw
                         mzz += nkz * nkz * sw
-                    else:
-                        pk += rhoi * c0 * unp
+                    else:  # the seed's, summed in its order (bitwise as before the filter)
+                        pk = pi_ + rhoi * c0 * unp + hyd
                     divw -= un * sw
                     ps = (pk + pi_) * sw
                     px += ps * nkx

@@ -1,0 +1,98 @@
+"""Where the towed hull's drag power goes: the dissipation of each numerical term from a checkpoint.
+
+    python validation/power_budget.py RUN [--checkpoint INDEX]
+
+In the tank's frame the hull does work D U on the water; a steady flow returns it as radiated wave
+energy and as dissipation. From RUN's checkpoint this evaluates the rates three times - as run,
+without the artificial viscosity, and the walls' impedance term alone (zero pressure, no gravity,
+as validation/wall_impedance_force.py) - and prints, per term, sum_i m_i (u_i - u_wall).a_i
+(negative: energy taken out of the flow), beside D U from the hull's Shepard pressure force and
+the waves' share from the run's cuts (post/summary.json). A diagnostic for issue 17's excess
+pressure drag, not a test.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import json
+from pathlib import Path
+
+import numpy as np
+
+from shipsph.boundaries import add_wall_terms
+from shipsph.physics.params import pack_params
+from shipsph.postprocess import load_checkpoint
+
+
+def _rates(m):
+    out = np.empty_like(m.state)
+    m.rates(m.time, m.state, out)
+    return out
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("run", type=Path)
+    ap.add_argument("--checkpoint", type=int, default=-1)
+    args = ap.parse_args(argv)
+    sim, ck = load_checkpoint(args.run, args.checkpoint)
+    m = sim.model
+    ref = sim.reference
+    U = float(ref["U"])
+    forces = m.body_forces("pressure")
+    drag = float(forces[1][0]) if len(forces) > 1 else 0.0  # an empty tank: the stream's own losses
+    m.prepare()
+    n, tg = m.store.n, m.targets
+    d = m.store.data
+    mass = d[7, tg]
+    u = d[3:6, tg]
+    full = _rates(m)
+    scheme = m.scheme
+    m.scheme = dataclasses.replace(scheme, alpha=0.0)
+    inviscid = _rates(m)
+    m.scheme = scheme
+    a_av = full[3:6, tg] - inviscid[3:6, tg]
+    p_av = float(np.sum(mass * np.einsum("kn,kn->n", u, a_av)))
+    # the same power in the tank's frame, where the water far from the hull is at rest
+    p_av_tank = p_av - U * float(np.sum(mass * a_av[0]))
+    prm = pack_params(m.scheme, gravity=np.zeros(3))
+    drho, gp, gam = np.zeros(n), np.zeros((3, n)), np.zeros(n)
+    add_wall_terms(d, np.zeros(n), m.cells, prm, m.walls, m.gamma_table, m.wall_options, drho, gp, gam,
+                   n=n, targets=tg, profile=getattr(m, "profile", None))
+    a_imp = -gp[:, tg] / (m.gamma[tg] * d[6, tg])
+    p_imp = float(np.sum(mass * np.einsum("kn,kn->n", u, a_imp)))  # the walls are at rest in this frame
+    # where the viscosity dissipates: by distance to the hull (nearest hull element, in dx)
+    shells = {}
+    if m.walls.n_bodies > 1:
+        hull = m.walls.pos[:, m.walls.body == 1]
+        dist = np.full(tg.size, np.inf)
+        box = np.all((d[0:3, tg] > hull.min(axis=1)[:, None] - 0.2) & (d[0:3, tg] < hull.max(axis=1)[:, None] + 0.2),
+                     axis=0)
+        idx = np.flatnonzero(box)
+        for c in range(0, idx.size, 256):
+            s = idx[c:c + 256]
+            r2 = ((hull[:, None, :] - d[0:3, tg[s]][:, :, None]) ** 2).sum(axis=0)
+            dist[s] = np.sqrt(r2.min(axis=1))
+        dx = m.options.dx
+        e_av = mass * np.einsum("kn,kn->n", u, a_av)
+        for lo, hi in ((0, 1), (1, 2), (2, 4), (4, 8), (8, np.inf)):
+            sel = (dist >= lo * dx) & (dist < hi * dx)
+            shells[f"{lo}-{hi} dx"] = {"particles": int(sel.sum()), "artificial_viscosity_W": float(e_av[sel].sum())}
+    summary = args.run / "post" / "summary.json"
+    waves = None
+    if summary.exists():
+        res = json.loads(summary.read_text()).get("resistance", {})
+        if res.get("c_w_cuts") is not None and res.get("c_pressure_mean"):
+            waves = drag * res["c_w_cuts"] / res["c_pressure_mean"]
+    out = {"run": str(args.run), "checkpoint": ck.name, "time": m.time, "U": U,
+           "drag_pressure_N": drag, "drag_power_W": drag * U,
+           "wave_power_from_cuts_W": None if waves is None else waves * U,
+           "artificial_viscosity_W": p_av, "artificial_viscosity_tank_frame_W": p_av_tank,
+           "wall_impedance_W": p_imp, "artificial_viscosity_by_distance_to_hull": shells, "wall_impedance_force_x_N": float(np.sum(mass * a_imp[0]))}
+    print(json.dumps(out, indent=1))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
