@@ -28,7 +28,7 @@ import numpy as np
 from shipsph.backend import parallel, prange
 from shipsph.kernels import kernel_wf
 from shipsph.neighbours.window import cell_window
-from shipsph.physics.linalg import sym3_spectral_filter
+from shipsph.physics.linalg import sym3_add_outer, sym3_spectral_filter
 from shipsph.physics.params import C0, GX, GY, GZ, INV_H2, KC, KID, R2
 
 
@@ -70,12 +70,7 @@ def _body_forces(targets, data, p, vol, cell, shape, prm, wpos, wn, wvel, wacc, 
                         imp[t, b, 0] += ci * nkx
                         imp[t, b, 1] += ci * nky
                         imp[t, b, 2] += ci * nkz
-                        mxx += nkx * nkx * sw
-                        mxy += nkx * nky * sw
-                        mxz += nkx * nkz * sw
-                        myy += nky * nky * sw
-                        myz += nky * nkz * sw
-                        mzz += nkz * nkz * sw
+                        mxx, mxy, mxz, myy, myz, mzz = sym3_add_outer(mxx, mxy, mxz, myy, myz, mzz, nkx, nky, nkz, sw)
                     else:
                         pk = pi_ + rhoi * c0 * un + hyd
                     c = s * (pk + pi_) * w * area[k]

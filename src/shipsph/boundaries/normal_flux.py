@@ -29,7 +29,7 @@ from shipsph.neighbours.window import cell_window, strip_range
 from shipsph.backend import device, parallel, prange, serial
 from shipsph.geometry.profile import CentrePlaneProfile, pair_block_weight
 from shipsph.kernels import Kernel, kernel_wf
-from shipsph.physics.linalg import sym3_spectral_filter
+from shipsph.physics.linalg import sym3_add_outer, sym3_spectral_filter
 from shipsph.physics.params import C0, DIM, GX, GY, GZ, INV_H2, KC, KID, R2
 
 MAX_SUBDIVISION_LEVEL = 5
@@ -194,12 +194,7 @@ def _wall_terms(
                         ix += si * nkx
                         iy += si * nky
                         iz += si * nkz
-                        mxx += nkx * nkx * sw
-                        mxy += nkx * nky * sw
-                        mxz += nkx * nkz * sw
-                        myy += nky * nky * sw
-                        myz += nky * nkz * sw
-                        mzz += nkz * nkz * sw
+                        mxx, mxy, mxz, myy, myz, mzz = sym3_add_outer(mxx, mxy, mxz, myy, myz, mzz, nkx, nky, nkz, sw)
                     else:  # the seed's, summed in its order (bitwise as before the filter)
                         pk = pi_ + rhoi * c0 * unp + hyd
                     divw -= un * sw

@@ -73,6 +73,18 @@ def _jacobi_rotation(app, aqq, apq):
 
 
 @device
+def _rotate(c, s, a, b):
+    return c * a - s * b, s * a + c * b
+
+
+@device
+def sym3_add_outer(axx, axy, axz, ayy, ayz, azz, x, y, z, w):
+    """The symmetric 3x3 (axx, axy, axz, ayy, ayz, azz) plus w (x, y, z)(x, y, z)^T."""
+    return (axx + x * x * w, axy + x * y * w, axz + x * z * w,
+            ayy + y * y * w, ayz + y * z * w, azz + z * z * w)
+
+
+@device
 def sym3_spectral_filter(a00, a01, a02, a11, a12, a22, vx, vy, vz, r0, r1):
     """sum_a s(lambda_a / lambda_max) (e_a.v) e_a for the symmetric positive semi-definite A:
     v kept along A's strong eigendirections and dropped along its weak ones, s the smoothstep
@@ -89,24 +101,24 @@ def sym3_spectral_filter(a00, a01, a02, a11, a12, a22, vx, vy, vz, r0, r1):
         # (p, q) = (0, 1), r = 2
         c, s, t = _jacobi_rotation(a00, a11, a01)
         a00, a11, a01 = a00 - t * a01, a11 + t * a01, 0.0
-        a02, a12 = c * a02 - s * a12, s * a02 + c * a12
-        v00, v01 = c * v00 - s * v01, s * v00 + c * v01
-        v10, v11 = c * v10 - s * v11, s * v10 + c * v11
-        v20, v21 = c * v20 - s * v21, s * v20 + c * v21
+        a02, a12 = _rotate(c, s, a02, a12)
+        v00, v01 = _rotate(c, s, v00, v01)
+        v10, v11 = _rotate(c, s, v10, v11)
+        v20, v21 = _rotate(c, s, v20, v21)
         # (0, 2), r = 1
         c, s, t = _jacobi_rotation(a00, a22, a02)
         a00, a22, a02 = a00 - t * a02, a22 + t * a02, 0.0
-        a01, a12 = c * a01 - s * a12, s * a01 + c * a12
-        v00, v02 = c * v00 - s * v02, s * v00 + c * v02
-        v10, v12 = c * v10 - s * v12, s * v10 + c * v12
-        v20, v22 = c * v20 - s * v22, s * v20 + c * v22
+        a01, a12 = _rotate(c, s, a01, a12)
+        v00, v02 = _rotate(c, s, v00, v02)
+        v10, v12 = _rotate(c, s, v10, v12)
+        v20, v22 = _rotate(c, s, v20, v22)
         # (1, 2), r = 0
         c, s, t = _jacobi_rotation(a11, a22, a12)
         a11, a22, a12 = a11 - t * a12, a22 + t * a12, 0.0
-        a01, a02 = c * a01 - s * a02, s * a01 + c * a02
-        v01, v02 = c * v01 - s * v02, s * v01 + c * v02
-        v11, v12 = c * v11 - s * v12, s * v11 + c * v12
-        v21, v22 = c * v21 - s * v22, s * v21 + c * v22
+        a01, a02 = _rotate(c, s, a01, a02)
+        v01, v02 = _rotate(c, s, v01, v02)
+        v11, v12 = _rotate(c, s, v11, v12)
+        v21, v22 = _rotate(c, s, v21, v22)
     lmax = max(a00, max(a11, a22))
     ox = oy = oz = 0.0
     for col in range(3):
