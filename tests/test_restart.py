@@ -75,13 +75,15 @@ def test_sigint_leaves_a_valid_checkpoint_and_resumes_bit_for_bit(reference, tmp
     proc.send_signal(signal.SIGINT)
     _, err = proc.communicate(timeout=60)
     assert proc.returncode == 128 + signal.SIGINT, err
-    assert "stopped by SIGINT" in err and "--resume auto" in err and "Traceback" not in err
+    assert "stopped by SIGINT" in err and "Traceback" not in err
+    assert f"Continue with: shipsph run {out / 'case.toml'} --out {out} --resume auto" in err  # keeps every --set
     ck = list_checkpoints(out / "checkpoints")
     assert len(ck) == 1
     arrays, attrs = read_checkpoint(ck[0])
     assert 0 < attrs["time"] < 1.2 and arrays["gid"].size == attrs["n_particles"]
     assert json.loads((out / "status.json").read_text())["state"] == "interrupted"
-    res = subprocess.run(_cmd("--out", str(out), "--resume", "auto"), capture_output=True, text=True)
+    res = subprocess.run([sys.executable, "-m", "shipsph.cli.main", "run", str(out / "case.toml"), "--out", str(out),
+                          "--resume", "auto"], capture_output=True, text=True)  # as the hint says
     assert res.returncode == 0, res.stderr
     same_outputs(reference, out)
     # the resumed process's wall time is for its own steps: status.json says from which one

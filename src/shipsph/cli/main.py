@@ -159,7 +159,9 @@ def _run(args) -> int:
             comm.abort(EXIT_BLOWUP)
         return EXIT_BLOWUP
     except RunInterrupted as exc:
-        _say(f"shipsph: {exc}. Continue with: shipsph run {args.case} --out {out} --resume auto")
+        # the run's own resolved case file: it holds every --set, where the original case and
+        # --resume auto would quietly drop a [numerics] override (those may change on a resume)
+        _say(f"shipsph: {exc}. Continue with: shipsph run {out / 'case.toml'} --out {out} --resume auto")
         return EXIT_SIGNAL + exc.signum
     if comm.rank != 0:
         return 0
