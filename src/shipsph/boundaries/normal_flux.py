@@ -34,9 +34,10 @@ from shipsph.physics.params import C0, DIM, GX, GY, GZ, INV_H2, KC, KID, R2
 
 MAX_SUBDIVISION_LEVEL = 5
 # The impedance filter's smoothstep (eigenvalue over the largest) of numerics.wall_impedance =
-# "filtered": the towed Wigley's hull curves in x by normals within ~0.2 of each other, which
-# gives eigenvalue ratios of a few 1e-3 to 1e-2 along x; a wall, a corner's second wall and a
-# thin plate's two faces give ratios near 1 (measured at T/dx 2, validation/README.md).
+# "filtered". Along the towed Wigley's length the normals' x-components stay within ~0.2, so
+# the weak ratio is their variance, of order 1e-2 (an estimate, not measured per particle); a
+# wall, a corner's second wall and a thin plate's two faces give ratios near 1. At T/dx 2 these
+# bounds remove 82 % of the x-friction (0.05-0.2 and 0.1-0.3: 83 % and 84 %; validation/README.md).
 IMPEDANCE_FILTER = (0.02, 0.1)
 _NO_PROFILE = CentrePlaneProfile.none()
 
