@@ -12,25 +12,20 @@ report's wetted surface at rest.
 
 from __future__ import annotations
 
-import argparse
 import json
-from pathlib import Path
 
 import numpy as np
 
+from checkpoints import load, parser
 from shipsph.boundaries import wall_pressure
 from shipsph.physics.params import pack_params
-from shipsph.postprocess import load_checkpoint
 
 G, RHO0 = 9.81, 1000.0
 
 
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("run", type=Path)
-    ap.add_argument("--checkpoint", type=int, default=-1)
-    args = ap.parse_args(argv)
-    sim, ck = load_checkpoint(args.run, args.checkpoint)
+    args = parser(__doc__).parse_args(argv)
+    sim, ck = load(args)
     m = sim.model
     ref = json.loads((args.run / "reference.json").read_text())
     H, U, T = float(ref["z_still"]), float(ref["U"]), sim.config.geometry.draft

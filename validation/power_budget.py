@@ -13,16 +13,12 @@ pressure drag, not a test.
 
 from __future__ import annotations
 
-import argparse
 import dataclasses
 import json
-from pathlib import Path
 
 import numpy as np
 
-from shipsph.boundaries import add_wall_terms
-from shipsph.physics.params import pack_params
-from shipsph.postprocess import load_checkpoint
+from checkpoints import impedance_grad_p, load, parser
 
 
 def _rates(m):
@@ -32,18 +28,15 @@ def _rates(m):
 
 
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("run", type=Path)
-    ap.add_argument("--checkpoint", type=int, default=-1)
-    args = ap.parse_args(argv)
-    sim, ck = load_checkpoint(args.run, args.checkpoint)
+    args = parser(__doc__).parse_args(argv)
+    sim, ck = load(args)
     m = sim.model
     ref = sim.reference
     U = float(ref["U"])
     forces = m.body_forces("pressure")
     drag = float(forces[1][0]) if len(forces) > 1 else 0.0  # an empty tank: the stream's own losses
     m.prepare()
-    n, tg = m.store.n, m.targets
+    tg = m.targets
     d = m.store.data
     mass = d[7, tg]
     u = d[3:6, tg]
@@ -53,14 +46,11 @@ def main(argv=None) -> int:
     inviscid = _rates(m)
     m.scheme = scheme
     a_av = full[3:6, tg] - inviscid[3:6, tg]
-    p_av = float(np.sum(mass * np.einsum("kn,kn->n", u, a_av)))
+    e_av = mass * np.einsum("kn,kn->n", u, a_av)  # per particle, for the shells below
+    p_av = float(e_av.sum())
     # the same power in the tank's frame, where the water far from the hull is at rest
     p_av_tank = p_av - U * float(np.sum(mass * a_av[0]))
-    prm = pack_params(m.scheme, gravity=np.zeros(3))
-    drho, gp, gam = np.zeros(n), np.zeros((3, n)), np.zeros(n)
-    add_wall_terms(d, np.zeros(n), m.cells, prm, m.walls, m.gamma_table, m.wall_options, drho, gp, gam,
-                   n=n, targets=tg, profile=getattr(m, "profile", None))
-    a_imp = -gp[:, tg] / (m.gamma[tg] * d[6, tg])
+    a_imp = -impedance_grad_p(m)[:, tg] / (m.gamma[tg] * d[6, tg])
     p_imp = float(np.sum(mass * np.einsum("kn,kn->n", u, a_imp)))  # the walls are at rest in this frame
     # where the viscosity dissipates: by distance to the hull (nearest hull element, in dx)
     shells = {}
@@ -75,7 +65,6 @@ def main(argv=None) -> int:
             r2 = ((hull[:, None, :] - d[0:3, tg[s]][:, :, None]) ** 2).sum(axis=0)
             dist[s] = np.sqrt(r2.min(axis=1))
         dx = m.options.dx
-        e_av = mass * np.einsum("kn,kn->n", u, a_av)
         for lo, hi in ((0, 1), (1, 2), (2, 4), (4, 8), (8, np.inf)):
             sel = (dist >= lo * dx) & (dist < hi * dx)
             shells[f"{lo}-{hi} dx"] = {"particles": int(sel.sum()), "artificial_viscosity_W": float(e_av[sel].sum())}
@@ -89,7 +78,8 @@ def main(argv=None) -> int:
            "drag_pressure_N": drag, "drag_power_W": drag * U,
            "wave_power_from_cuts_W": None if waves is None else waves * U,
            "artificial_viscosity_W": p_av, "artificial_viscosity_tank_frame_W": p_av_tank,
-           "wall_impedance_W": p_imp, "artificial_viscosity_by_distance_to_hull": shells, "wall_impedance_force_x_N": float(np.sum(mass * a_imp[0]))}
+           "wall_impedance_W": p_imp, "wall_impedance_force_x_N": float(np.sum(mass * a_imp[0])),
+           "artificial_viscosity_by_distance_to_hull": shells}
     print(json.dumps(out, indent=1))
     return 0
 

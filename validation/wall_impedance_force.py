@@ -11,42 +11,27 @@ adds the mean-normal form this was compared with (validation/README.md, session 
 
 from __future__ import annotations
 
-import argparse
-import dataclasses
-from pathlib import Path
-
 import numpy as np
 
-from shipsph.boundaries import add_wall_terms
-from shipsph.physics.params import pack_params
-from shipsph.postprocess import load_checkpoint
+from checkpoints import impedance_grad_p, load, parser
 
 
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("run", type=Path)
-    ap.add_argument("--checkpoint", type=int, default=-1)
+    ap = parser(__doc__)
     ap.add_argument("--filter", type=float, nargs=2, metavar=("R0", "R1"),
                     help="the impedance through the walls' spectral filter (WallOptions.impedance_filter)")
     args = ap.parse_args(argv)
-    sim, ck = load_checkpoint(args.run, args.checkpoint)
+    sim, ck = load(args)
     m = sim.model
     pressure = m.body_forces("pressure")[1]
     m.prepare()
     m.rates(m.time, m.state, np.empty_like(m.state))
     n, tg, W = m.store.n, m.targets, m.walls
-    prm = pack_params(m.scheme, gravity=np.zeros(3))
     x = m.store.data[0, tg]
     hx = W.pos[0, W.body == 1]
     edges = np.linspace(hx.min() - 0.05, hx.max() + 0.05, 12)
     print(f"{args.run.name} at t = {m.time:.4g} s; hull pressure force {np.round(pressure, 4)} N")
-    drho, gp, gam = np.zeros(n), np.zeros((3, n)), np.zeros(n)
-    opts = m.wall_options
-    if args.filter:
-        opts = dataclasses.replace(opts, impedance_filter=tuple(args.filter))
-    add_wall_terms(m.store.data, np.zeros(n), m.cells, prm, W, m.gamma_table, opts, drho, gp, gam,
-                   n=n, targets=tg, profile=getattr(m, "profile", None))
-    f = m.vol[:n][tg] * gp[:, tg]
+    f = m.vol[:n][tg] * impedance_grad_p(m, args.filter)[:, tg]
     bins = " ".join(f"{f[0, (x >= a) & (x < b)].sum():.3f}" for a, b in zip(edges[:-1], edges[1:]))
     print(f"impedance force on the walls {np.round(f.sum(axis=1), 4)} N; x by 0.1 L from the bow: {bins}")
     return 0

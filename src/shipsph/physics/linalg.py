@@ -60,21 +60,24 @@ def sym3_lambda_min(a11, a12, a13, a22, a23, a33):
 
 
 @device
-def _jacobi_rotation(app, aqq, apq):
-    """Jacobi rotation (c, s, t) that zeroes a_pq (Numerical Recipes 11.1)."""
+def _rotate(c, s, a, b):
+    return c * a - s * b, s * a + c * b
+
+
+@device
+def _jacobi_rotation(app, aqq, apq, arp, arq):
+    """The Jacobi rotation that zeroes a_pq (Numerical Recipes 11.1), r the third index:
+    (c, s) and the rotated a_pp, a_qq, a_rp, a_rq."""
     if apq == 0.0:
-        return 1.0, 0.0, 0.0
+        return 1.0, 0.0, app, aqq, arp, arq
     theta = (aqq - app) / (apq + apq)
     t = 1.0 / (abs(theta) + math.sqrt(theta * theta + 1.0))
     if theta < 0.0:
         t = -t
     c = 1.0 / math.sqrt(t * t + 1.0)
-    return c, t * c, t
-
-
-@device
-def _rotate(c, s, a, b):
-    return c * a - s * b, s * a + c * b
+    s = t * c
+    arp, arq = _rotate(c, s, arp, arq)
+    return c, s, app - t * apq, aqq + t * apq, arp, arq
 
 
 @device
@@ -99,23 +102,20 @@ def sym3_spectral_filter(a00, a01, a02, a11, a12, a22, vx, vy, vz, r0, r1):
         if abs(a01) + abs(a02) + abs(a12) <= 1e-15 * scale:
             break
         # (p, q) = (0, 1), r = 2
-        c, s, t = _jacobi_rotation(a00, a11, a01)
-        a00, a11, a01 = a00 - t * a01, a11 + t * a01, 0.0
-        a02, a12 = _rotate(c, s, a02, a12)
+        c, s, a00, a11, a02, a12 = _jacobi_rotation(a00, a11, a01, a02, a12)
+        a01 = 0.0
         v00, v01 = _rotate(c, s, v00, v01)
         v10, v11 = _rotate(c, s, v10, v11)
         v20, v21 = _rotate(c, s, v20, v21)
         # (0, 2), r = 1
-        c, s, t = _jacobi_rotation(a00, a22, a02)
-        a00, a22, a02 = a00 - t * a02, a22 + t * a02, 0.0
-        a01, a12 = _rotate(c, s, a01, a12)
+        c, s, a00, a22, a01, a12 = _jacobi_rotation(a00, a22, a02, a01, a12)
+        a02 = 0.0
         v00, v02 = _rotate(c, s, v00, v02)
         v10, v12 = _rotate(c, s, v10, v12)
         v20, v22 = _rotate(c, s, v20, v22)
         # (1, 2), r = 0
-        c, s, t = _jacobi_rotation(a11, a22, a12)
-        a11, a22, a12 = a11 - t * a12, a22 + t * a12, 0.0
-        a01, a02 = _rotate(c, s, a01, a02)
+        c, s, a11, a22, a01, a02 = _jacobi_rotation(a11, a22, a12, a01, a02)
+        a12 = 0.0
         v01, v02 = _rotate(c, s, v01, v02)
         v11, v12 = _rotate(c, s, v11, v12)
         v21, v22 = _rotate(c, s, v21, v22)
