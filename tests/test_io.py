@@ -142,3 +142,24 @@ def test_simulation_snapshots_read_by_vtk_when_installed(tmp_path):
         for name in ("velocity", "pressure", "density", "volume", "kind"):
             assert grid.GetPointData().GetArray(name) is not None, (fmt, name)
     assert (tmp_path / "vtu" / "particles.pvd").exists()
+
+
+def test_a_resumed_time_series_takes_the_newer_versions_added_columns(tmp_path):
+    """A run resumed by a version that records more probes continues its diagnostics.csv: the
+    old rows get nan in the new columns. A file with a column the run no longer writes is refused."""
+    import pytest
+
+    from shipsph.io.timeseries import CsvWriter
+
+    path = tmp_path / "diagnostics.csv"
+    old = CsvWriter(path, ["time", "fx"])
+    for t in (0.0, 0.1, 0.2):
+        old.write({"time": t, "fx": 2 * t})
+    old.close()
+    new = CsvWriter(path, ["time", "fx", "fx_exchange"], keep_rows=2)
+    assert new.last_kept == {"time": "0.1", "fx": "0.2", "fx_exchange": "nan"}
+    new.write({"time": 0.15, "fx": 0.3, "fx_exchange": 0.5})
+    new.close()
+    assert path.read_text().splitlines() == ["time,fx,fx_exchange", "0.0,0.0,nan", "0.1,0.2,nan", "0.15,0.3,0.5"]
+    with pytest.raises(ValueError, match=r"has columns this run does not write \(fx_exchange\)"):
+        CsvWriter(path, ["time", "fx"], keep_rows=1)

@@ -37,6 +37,9 @@ def test_towed_wigley_starts_smoothly_without_leaks(tmp_path):
     assert abs(u[-1] / stream.velocity(res["time"][-1]) - 1.0) < 0.05
     fx = res["fx_hull"]
     assert np.all(fx[1:] > 0) and fx[-1] > fx[1]  # the water pushes the hull downstream, more as it speeds up
+    # so does the walls' momentum exchange, the force the dynamics applies to the water
+    fxe = res["fx_hull_exchange"]
+    assert np.all(fxe[1:] > 0) and fxe[-1] > fxe[1]
     assert res["max_u"].max() < 1.5 * stream.velocity(res["time"][-1])
 
     # the wave pattern from the saved output, with the columns through the hull masked
@@ -65,6 +68,7 @@ def test_towed_wigley_starts_smoothly_without_leaks(tmp_path):
     assert summary["resistance"]["c_w_michell"] == pytest.approx(theory, rel=1e-3)
     assert summary["resistance"]["froude"] == 0.3
     assert math.isfinite(summary["resistance"]["c_pressure_mean"])
+    assert math.isfinite(summary["resistance"]["c_exchange_mean"])
     # and the wave resistance of the mean cuts (a 0.25 s start-up: only that it is measured)
     assert summary["resistance"]["c_w_cuts"] >= 0.0 and len(summary["resistance"]["c_w_cuts_per_cut"]) == 3
     # beside it thin-ship theory's waves through the same cuts, the same analysis: a part of Michell's
@@ -85,6 +89,7 @@ def test_towed_wigley_starts_smoothly_without_leaks(tmp_path):
     report = (post / "report.md").read_text()
     assert "Wigley (formula) at Fr = 0.3" in report and "T/dx = 2" in report
     assert f"{summary['resistance']['c_w_michell']:.3g}" in report and "`hull_profile.csv`" in report
+    assert f"momentum exchange with the water, F_x / (rho U^2 S / 2) | {summary['resistance']['c_exchange_mean']:.3g}" in report
     # the start-up transient the case's ramp leaves (too short a run for its period's mean)
     ref = json.loads((tmp_path / "tow" / "reference.json").read_text())
     transient = ref["startup_transient"]

@@ -467,21 +467,33 @@ class Model:
         """(n_bodies, 3) force [N] of the fluid on each wall body (0: the tank) now, with a
         symmetry plane on the simulated half. method: "pressure" (Shepard wall pressure,
         sum pbar_k n_k S_k) or "exchange" (boundary-integral momentum exchange), METHOD 2.6."""
+        return self.body_force_set((method,))[method]
+
+    def body_force_set(self, methods=("pressure", "exchange")) -> dict[str, np.ndarray]:
+        """``body_forces`` by each of ``methods``, from one evaluation of the rates. The two
+        differ: the exchange is the force the dynamics applies to the water (its power closes
+        the energy budget), the Shepard pressure the wall pressure the particles interpolate
+        (validation/README.md, issue 17, session 22)."""
+        unknown = set(methods) - {"pressure", "exchange"}
+        if unknown:
+            raise ValueError(f"body forces: unknown method(s) {sorted(unknown)}; expected 'pressure' or 'exchange'")
         self.prepare()
         self.rates(self.time, self.state, np.empty_like(self.state))
         n = self.store.n
         prm = pack_params(self.scheme, gravity=self.body_acceleration(self.time))
-        if method == "pressure":
+        forces = {}
+        if "pressure" in methods:
             vis = self.shepard_visibility
             # the images stand in for the water beyond the plane: all particles interpolate
             y = self.walls.pos[1]
             weight = None if self.mirror is None else (y > 0.0) + 0.5 * (y == 0.0)  # the simulated half only
-            forces = wall_pressure_forces(wall_pressure(self.store.data, self.p[:n], self.vol[:n], self.cells, prm,
-                                                        self.walls, vis), self.walls, weight)
-        else:  # the momentum exchange of the dynamics' own wall terms
-            forces = body_forces(self.store.data, self.p[:n], self.vol[:n], self.cells, prm, self.walls,
-                                 self.wall_options.visibility, self.targets, self.wall_options.mirror_y0,
-                                 self.wall_options.impedance_filter)
+            forces["pressure"] = wall_pressure_forces(wall_pressure(self.store.data, self.p[:n], self.vol[:n],
+                                                                    self.cells, prm, self.walls, vis),
+                                                      self.walls, weight)
+        if "exchange" in methods:  # the momentum exchange of the dynamics' own wall terms
+            forces["exchange"] = body_forces(self.store.data, self.p[:n], self.vol[:n], self.cells, prm, self.walls,
+                                             self.wall_options.visibility, self.targets, self.wall_options.mirror_y0,
+                                             self.wall_options.impedance_filter)
         self.drop_ghosts(derived=True)
         return forces
 

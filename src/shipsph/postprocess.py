@@ -387,7 +387,9 @@ def steadiness(table: dict, sel: np.ndarray, transient: dict | None = None, l_ov
     its ``period`` [s] and ``ramp_time`` [s]) and L/U [s]: the drag's mean over the run's last
     whole period, which the oscillation averages out of (when that period starts after the ramp
     and after 1.5 L/U), and its steady value fitted under the decaying oscillation from 1 L/U
-    after the ramp on (``startup_transient.steady_fit``)."""
+    after the ramp on (``startup_transient.steady_fit``): ``c_pressure_*`` for the Shepard
+    pressure's drag (``c_total``), ``c_exchange_*`` for the walls' momentum exchange where the
+    table has it."""
     out = {}
     c = table["c_total"][sel]
     if c.size >= 2:
@@ -401,13 +403,17 @@ def steadiness(table: dict, sel: np.ndarray, transient: dict | None = None, l_ov
     # impulsive start): a short run's last period would average the start-up in
     if period and t.size and t[-1] - period >= max(transient["ramp_time"], 1.5 * (l_over_u or 0.0)):
         last = t >= t[-1] - period - 1e-12
-        tl, cl = t[last], table["c_total"][last]  # the trapezoidal mean: outputs need not be even
-        out["c_pressure_last_period"] = float(np.sum(0.5 * (cl[1:] + cl[:-1]) * np.diff(tl)) / (tl[-1] - tl[0]))
-        out["last_period_window"] = [float(tl[0]), float(tl[-1])]
         after = t >= transient["ramp_time"] + (l_over_u or 0.0) - 1e-12
-        fit = steady_fit(t[after], table["c_total"][after], period)
-        if fit is not None:
-            out["c_pressure_steady_fit"] = fit
+        out["last_period_window"] = [float(t[last][0]), float(t[last][-1])]
+        # the Shepard pressure's drag, and the walls' momentum exchange where the run has it
+        for column, name in (("c_total", "c_pressure"), ("c_exchange", "c_exchange")):
+            if column not in table or not np.all(np.isfinite(table[column][after | last])):
+                continue  # (a run resumed by a version that records it has nan before)
+            tl, cl = t[last], table[column][last]  # the trapezoidal mean: outputs need not be even
+            out[f"{name}_last_period"] = float(np.sum(0.5 * (cl[1:] + cl[:-1]) * np.diff(tl)) / (tl[-1] - tl[0]))
+            fit = steady_fit(t[after], table[column][after], period)
+            if fit is not None:
+                out[f"{name}_steady_fit"] = fit
     for key in ("water_volume", "fluid_volume"):
         if key in table and sel.any():
             v = table[key][sel]
@@ -550,6 +556,9 @@ def post(run_dir, window_start: float | None = None, cuts_y=(), slab_x: float | 
         sel = (table["time"] >= chosen[0][1] - 1e-12) & (table["time"] <= chosen[-1][1] + 1e-12)
         summary["resistance"] = {"froude": ref.get("froude"), "window": summary["window"],
                                  "c_pressure_mean": float(np.mean(table["c_total"][sel])),
+                                 "c_exchange_mean": (float(np.mean(table["c_exchange"][sel]))
+                                                     if "c_exchange" in table
+                                                     and np.all(np.isfinite(table["c_exchange"][sel])) else None),
                                  "c_w_michell": c_w, **_cuts_resistance(xs, cuts_y, cuts, ref, hull)}
         # thin-ship theory's far field cut alike: the same cuts, grid and x range, the same analysis
         # (the finite cuts see part of the theory's C_w: 80 % of Michell's on the Wigley at Fr 0.3)

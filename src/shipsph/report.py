@@ -69,6 +69,10 @@ def _transient_lines(transient: dict | None, steady: dict, l_over_u: float) -> l
     if fit:
         text += (f"; fitted under the decaying oscillation (t = {fit['window'][0]:.3g}-{fit['window'][1]:.3g} s), "
                  f"the steady C_T is {fit['steady']:.3g}, the oscillation +-{fit['amplitude_end']:.2g} at the end")
+    fit = steady.get("c_exchange_steady_fit")
+    if fit:
+        text += (f". The momentum exchange's drag over the last period is {steady['c_exchange_last_period']:.3g}, "
+                 f"fitted steady {fit['steady']:.3g}")
     return [text + ".", ""]
 
 
@@ -123,6 +127,8 @@ def write_report(run_dir, summary: dict, threads: int | None, ranks: int = 1) ->
         "| measure | C |",
         "|---|---|",
         f"| hull pressure drag C_T = F_x / (rho U^2 S / 2) | {_fmt(res.get('c_pressure_mean'))} |",
+        *([f"| the walls' momentum exchange with the water, F_x / (rho U^2 S / 2) | {_fmt(res['c_exchange_mean'])} |"]
+          if res.get("c_exchange_mean") is not None else []),
         f"| wave resistance C_w from the cuts (y/L = {ys}) | {_fmt(res.get('c_w_cuts'))} (per cut {cut_text or '-'}) |",
         f"| Michell's C_w (thin-ship theory, the tank's depth) | {_fmt(res.get('c_w_michell'))} |",
         f"| thin-ship theory's waves through the same cuts (the cuts' reference) | {_fmt(res.get('c_w_cuts_theory'))} |",
@@ -133,7 +139,11 @@ def write_report(run_dir, summary: dict, threads: int | None, ranks: int = 1) ->
         *_transient_lines(summary.get("startup_transient"), steady, length / speed),
         "The SPH walls are free-slip: the pressure drag is wave resistance plus the wake's pressure",
         "drag, no friction. The cuts measure the energy the waves carry away (Eggers/Sharma);",
-        "directions up to the grid's resolution are counted.",
+        "directions up to the grid's resolution are counted. The pressure drag integrates the",
+        "particles' Shepard pressure over the hull; the momentum exchange is the force the walls'",
+        "terms apply to the water, whose power balances the waves' and the scheme's dissipation",
+        "(validation/power_budget.py); it holds the walls' impedance, a numerical drag the Shepard",
+        "pressure does not see.",
         "",
         "## Waves",
         "",

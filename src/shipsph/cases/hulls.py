@@ -145,16 +145,18 @@ def placed_hull(hull: ScaledHull, draft: float, waterline_z: float, x_centre: fl
 
 
 def hull_probes(hull, buoyancy: float) -> tuple[dict, object]:
-    """The hull's probes (force components on body 1, F_z over the buoyancy, the particles
-    inside the hull by the exact winding number, the largest speed near the hull) and the force function they share, which
-    evaluates the forces once per output time."""
+    """The hull's probes (force components on body 1 from the Shepard wall pressure, the
+    surge force of the walls' momentum exchange beside them, F_z over the buoyancy, the particles
+    inside the hull by the exact winding number, the largest speed near the hull) and the force
+    function they share, ``force(m, axis, method="pressure")``, which evaluates both forces once
+    per output time."""
     forces = {}
 
-    def force(m, axis):
+    def force(m, axis, method="pressure"):
         if m.time not in forces:
             forces.clear()
-            forces[m.time] = m.body_forces()[1]
-        return float(forces[m.time][axis])
+            forces[m.time] = {k: f[1] for k, f in m.body_force_set().items()}
+        return float(forces[m.time][method][axis])
 
     def inside_hull(m):
         pts = m.store.positions.T
@@ -170,6 +172,7 @@ def hull_probes(hull, buoyancy: float) -> tuple[dict, object]:
     return {
         "max_u_near_hull": max_u_near_hull,
         "fx_hull": lambda m: force(m, 0),
+        "fx_hull_exchange": lambda m: force(m, 0, "exchange"),
         "fz_hull": lambda m: force(m, 2),
         "fz_over_buoyancy": lambda m: force(m, 2) / buoyancy,
         "inside_hull": inside_hull,

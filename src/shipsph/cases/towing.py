@@ -63,6 +63,7 @@ def build_towing(cfg: Config) -> Simulation:
     hull_cols, force = hull_probes(hull, RHO0 * G * 0.5 * p.volume)
     probes.update(hull_cols)
     probes["c_total"] = lambda m: force(m, 0) / (0.5 * RHO0 * U**2 * wetted)
+    probes["c_exchange"] = lambda m: force(m, 0, "exchange") / (0.5 * RHO0 * U**2 * wetted)
     x_fp = float(hull.bounds[0][0])
     reference = {"z_still": H, "U": U, "x_fp": x_fp, "length": L, "wetted_surface_half": wetted,
                  "displaced_volume_half": 0.5 * p.volume, "cuts_y": [0.12 * L, 0.18 * L, 0.24 * L],
