@@ -7,7 +7,8 @@ energy and as dissipation. From RUN's checkpoint this evaluates the rates three 
 without the artificial viscosity, and the walls' impedance term alone (zero pressure, no gravity,
 as validation/wall_impedance_force.py) - and prints, per term, sum_i m_i (u_i - u_wall).a_i
 (negative: energy taken out of the flow), beside D U from the hull's Shepard pressure force and
-the waves' share from the run's cuts (post/summary.json). A diagnostic for issue 17's excess
+from the walls' momentum exchange (the one the budget closes on), and the waves' share from the
+run's cuts (post/summary.json: R_w = C_w rho U^2 S / 2). A diagnostic for issue 17's excess
 pressure drag, not a test.
 """
 
@@ -33,8 +34,10 @@ def main(argv=None) -> int:
     m = sim.model
     ref = sim.reference
     U = float(ref["U"])
-    forces = m.body_forces("pressure")
-    drag = float(forces[1][0]) if len(forces) > 1 else 0.0  # an empty tank: the stream's own losses
+    forces = m.body_force_set()
+    hull = len(forces["pressure"]) > 1  # an empty tank: the stream's own losses
+    drag = float(forces["pressure"][1][0]) if hull else 0.0
+    drag_exchange = float(forces["exchange"][1][0]) if hull else 0.0
     m.prepare()
     tg = m.targets
     d = m.store.data
@@ -70,12 +73,13 @@ def main(argv=None) -> int:
             shells[f"{lo}-{hi} dx"] = {"particles": int(sel.sum()), "artificial_viscosity_W": float(e_av[sel].sum())}
     summary = args.run / "post" / "summary.json"
     waves = None
-    if summary.exists():
+    if summary.exists() and "wetted_surface_half" in ref:
         res = json.loads(summary.read_text()).get("resistance", {})
-        if res.get("c_w_cuts") is not None and res.get("c_pressure_mean"):
-            waves = drag * res["c_w_cuts"] / res["c_pressure_mean"]
+        if res.get("c_w_cuts") is not None:  # R_w = C_w rho U^2 S / 2 on the simulated half
+            waves = res["c_w_cuts"] * 0.5 * m.scheme.rho0 * U**2 * float(ref["wetted_surface_half"])
     out = {"run": str(args.run), "checkpoint": ck.name, "time": m.time, "U": U,
            "drag_pressure_N": drag, "drag_power_W": drag * U,
+           "drag_exchange_N": drag_exchange, "drag_exchange_power_W": drag_exchange * U,
            "wave_power_from_cuts_W": None if waves is None else waves * U,
            "artificial_viscosity_W": p_av, "artificial_viscosity_tank_frame_W": p_av_tank,
            "wall_impedance_W": p_imp, "wall_impedance_force_x_N": float(np.sum(mass * a_imp[0])),
