@@ -268,3 +268,18 @@ def test_a_runs_checkpoint_loads_back_into_its_rebuilt_case(tmp_path):
     assert np.array_equal(sim.model.state[:, order], again.model.state[:, back])
     with pytest.raises(ConfigError, match="no checkpoints"):
         load_checkpoint(tmp_path)
+
+
+def test_a_key_newer_than_the_checkpoint_is_noted_when_its_value_differs_from_what_came_before():
+    """A checkpoint written before a [numerics] key existed ran as the key's global default does;
+    a case that defaults to another value since (towing: numerics.wall_impedance) resumes with a note."""
+    from shipsph.cases import load_config
+    from shipsph.simulation.runner import _changed_numerics
+
+    towing = load_config("towing")
+    older = "\n".join(line for line in towing.to_toml().splitlines() if not line.startswith("wall_impedance"))
+    assert _changed_numerics(older, towing) == "wall_impedance: 'element' (before the key existed) -> 'filtered'"
+    assert _changed_numerics(towing.to_toml(), towing) == ""
+    tank = load_config("hydrostatic2d")
+    older = "\n".join(line for line in tank.to_toml().splitlines() if not line.startswith("wall_impedance"))
+    assert _changed_numerics(older, tank) == ""  # the global default: what the code did before the key

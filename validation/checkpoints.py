@@ -1,5 +1,5 @@
 """What the checkpoint diagnostics share (hull_pressure_split, wall_impedance_force, power_budget):
-the command line RUN [--checkpoint INDEX], and the walls' impedance term alone."""
+the command line RUN [--checkpoint INDEX] [--set KEY=VALUE ...], and the walls' impedance term alone."""
 
 from __future__ import annotations
 
@@ -19,12 +19,15 @@ def parser(doc: str) -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(description=doc.splitlines()[0])
     ap.add_argument("run", type=Path)
     ap.add_argument("--checkpoint", type=int, default=-1)
+    ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                    help="override a key of the run's case.toml (numerics.wall_impedance=element for a towing "
+                         "run written before the key existed)")
     return ap
 
 
 def load(args):
-    """(Simulation, checkpoint path) for the parsed RUN and --checkpoint."""
-    return load_checkpoint(args.run, args.checkpoint)
+    """(Simulation, checkpoint path) for the parsed RUN, --checkpoint and --set."""
+    return load_checkpoint(args.run, args.checkpoint, args.set)
 
 
 def impedance_grad_p(m, impedance_filter=None) -> np.ndarray:

@@ -91,10 +91,12 @@ def load_snapshot(model, path: Path, time: float) -> tuple[dict, np.ndarray]:
     return data, np.concatenate(rows) if rows else np.zeros(0, dtype=np.int64)
 
 
-def load_checkpoint(run_dir, index: int = -1):
-    """The run's case rebuilt from its case.toml with the state of one of its checkpoints
-    (``index`` into them, oldest first; -1: the newest): (Simulation, checkpoint path), for
-    measures the snapshots do not hold (wall pressures, the wall terms)."""
+def load_checkpoint(run_dir, index: int = -1, overrides=()):
+    """The run's case rebuilt from its case.toml (and ``overrides``, KEY=VALUE) with the state of
+    one of its checkpoints (``index`` into them, oldest first; -1: the newest): (Simulation,
+    checkpoint path), for measures the snapshots do not hold (wall pressures, the wall terms).
+    A run written before a key existed takes its case's default today: pass the old behaviour
+    as an override (numerics.wall_impedance=element for towing runs before session 23)."""
     from shipsph.io.checkpoint import read_checkpoint
     from shipsph.simulation.restart import restore_model
 
@@ -103,7 +105,7 @@ def load_checkpoint(run_dir, index: int = -1):
     if not found:
         raise ConfigError(f"{run_dir}: no checkpoints/checkpoint_*.h5 to load.")
     path = found[index]
-    sim = build(str(run_dir / "case.toml"))
+    sim = build(str(run_dir / "case.toml"), list(overrides))
     arrays, attrs = read_checkpoint(path)
     restore_model(sim.model, arrays, attrs, str(path))
     return sim, path

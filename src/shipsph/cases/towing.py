@@ -85,7 +85,11 @@ def transient_reference(speed: float, depth: float, ramp_time: float) -> dict | 
 
 def _defaults() -> Config:
     L_over_U = 1.0 / (0.3 * math.sqrt(G))
-    return Config("towing", TowingGeometry(), NumericsConfig(), StartupConfig(pack_iterations=30),
+    # the walls' impedance along their strong normal directions only: on the curved hull the seed's
+    # per-element form is a friction of first order in dx that makes the water feel 4x the reported
+    # drag; at T/dx 4 the filtered form gives 1.5x the waves through the cuts, the ITTC bow crest
+    # and no clamp event (validation/README.md, issue 17, sessions 22-23)
+    return Config("towing", TowingGeometry(), NumericsConfig(wall_impedance="filtered"), StartupConfig(pack_iterations=30),
                   run=RunConfig(t_end=4 * L_over_U, output_interval=0.1 * L_over_U, snapshot_every=5))
 
 
