@@ -423,6 +423,14 @@ def steadiness(table: dict, sel: np.ndarray, transient: dict | None = None, l_ov
     return out
 
 
+def _window_mean(table: dict, column: str, sel: np.ndarray) -> float | None:
+    """The column's mean over the rows ``sel``; None where the run lacks it there (a run made,
+    or resumed from rows made, before the version that records it)."""
+    if column not in table or not np.all(np.isfinite(table[column][sel])):
+        return None
+    return float(np.mean(table[column][sel]))
+
+
 def _write_csv(path: Path, header: list[str], columns) -> None:
     data = np.column_stack([np.asarray(c, dtype=float) for c in columns])
     lines = [",".join(header)] + [",".join(f"{v:.8g}" for v in row) for row in data]
@@ -558,9 +566,7 @@ def post(run_dir, window_start: float | None = None, cuts_y=(), slab_x: float | 
         sel = (table["time"] >= chosen[0][1] - 1e-12) & (table["time"] <= chosen[-1][1] + 1e-12)
         summary["resistance"] = {"froude": ref.get("froude"), "window": summary["window"],
                                  "c_pressure_mean": float(np.mean(table["c_total"][sel])),
-                                 "c_exchange_mean": (float(np.mean(table["c_exchange"][sel]))
-                                                     if "c_exchange" in table
-                                                     and np.all(np.isfinite(table["c_exchange"][sel])) else None),
+                                 "c_exchange_mean": _window_mean(table, "c_exchange", sel),
                                  "c_w_michell": c_w, **_cuts_resistance(xs, cuts_y, cuts, ref, hull)}
         # thin-ship theory's far field cut alike: the same cuts, grid and x range, the same analysis
         # (the finite cuts see part of the theory's C_w: 80 % of Michell's on the Wigley at Fr 0.3)

@@ -73,7 +73,7 @@ def _body_forces(targets, data, p, vol, cell, shape, prm, wpos, wn, wvel, wacc, 
                         mxx, mxy, mxz, myy, myz, mzz = sym3_add_outer(mxx, mxy, mxz, myy, myz, mzz, nkx, nky, nkz, sw)
                     else:
                         pk = pi_ + rhoi * c0 * un + hyd
-                    c = s * (pk + pi_) * w * area[k]
+                    c = s * (pk + pi_) * w * area[k]  # not * sw: the seed's order, bitwise as before the filter
                     out[t, b, 0] += c * nkx
                     out[t, b, 1] += c * nky
                     out[t, b, 2] += c * nkz

@@ -19,13 +19,13 @@ import signal
 import sys
 import threading
 import time as _time
-from dataclasses import dataclass, field
+from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Callable
 
 import numpy as np
 
-from shipsph.config import ConfigError
+from shipsph.config import ConfigError, NumericsConfig
 from shipsph.io import CheckpointError, newest_valid_checkpoint, read_checkpoint
 from shipsph.parallel import LoadBalancer, get_comm
 from shipsph.simulation import guards, writers
@@ -331,14 +331,10 @@ def _changed_numerics(toml_text: str, cfg) -> str:
         old = tomllib.loads(toml_text).get("numerics", {})
     except tomllib.TOMLDecodeError:
         return ""
-    from dataclasses import asdict
-
-    from shipsph.config import NumericsConfig
-
     new = cfg.to_dict()["numerics"]
     # a key the checkpoint lacks came after it: before, the code did what the key's global default
     # does; a case may default to another value since (towing: numerics.wall_impedance)
     before = {**asdict(NumericsConfig()), **old}
     # the thread count never changes the answer (every sum runs in the (cell, id) order; tests/test_mpi.py)
     return ", ".join(f"{k}: {before[k]!r}{'' if k in old else ' (before the key existed)'} -> {v!r}"
-                     for k, v in new.items() if k in before and before[k] != v and k != "threads")
+                     for k, v in new.items() if before[k] != v and k != "threads")
